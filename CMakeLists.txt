@@ -48,6 +48,7 @@ if(OMNIEXEC_BUILD_TESTS)
   # The counting global allocator of the allocation tests (tests/support).
   add_library(omniexec_alloc_counter OBJECT tests/support/alloc_counter.cpp)
   target_include_directories(omniexec_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(omniexec_alloc_counter PUBLIC omniexec_core)  # omniexec/scratch.hpp
 endif()
 
 add_subdirectory(core)

@@ -16,6 +16,8 @@ omniexec_core_test(alloc_test SOURCES alloc_test.cpp LABELS "unit;realtime")
 target_link_libraries(alloc_test PRIVATE omniexec_alloc_counter)
 omniexec_core_test(cli_test SOURCES cli_test.cpp LABELS "unit;cli")
 omniexec_core_test(core_units_test SOURCES core_units_test.cpp LABELS unit)
+# Scratch arenas through libomniexec's own operator new (no counting allocator here).
+omniexec_core_test(scratch_test SOURCES scratch_test.cpp LABELS "unit;realtime")
 # servo-id: fits on cvode plant logs (tests/servo_id_steps.yaml), refusals, the CLI.
 omniexec_core_test(servo_id_test SOURCES servo_id_test.cpp LABELS unit)
 target_link_libraries(servo_id_test PRIVATE servo_id)

@@ -16,6 +16,7 @@
 #include "support/alloc_counter.hpp"
 
 using omniexec::test::g_allocations;
+using omniexec::test::g_scratch_allocations;
 using omniexec::test::t_counting;
 
 namespace omniexec {
@@ -95,6 +96,30 @@ TEST(TickPath, OmniQuadWallPushDoesNotAllocate) {
   exec.run();
   const RunSummary r = exec.finish();
   EXPECT_TRUE(r.ok) << r.error;
+}
+
+// The Simbody plant: Simbody builds a temporary Vector in every realisation;
+// the plant serves it from its scratch arena (omniexec/scratch.hpp), so the
+// tick takes nothing from the heap, while the arena really is used.
+void simbody_scenario_does_not_allocate(const char* scenario, int ticks) {
+  PluginLoader loader;
+  Executive exec(load_scenario(test::source_path(scenario), {"plant.plugin=simbody"}), loader);
+  const auto dir = test::temp_dir("alloc_simbody");
+  exec.start((dir / "log.csv").string());
+  const long scratch0 = g_scratch_allocations;
+  EXPECT_EQ(count_allocations_over_ticks(exec, 100, ticks), 0) << scenario << " on simbody";
+  EXPECT_GE(g_scratch_allocations - scratch0, ticks) << "Simbody's temporaries, from the arena";
+  exec.run();
+  const RunSummary r = exec.finish();
+  EXPECT_TRUE(r.ok) << r.error;
+}
+
+TEST(TickPath, SimbodyHoverStepDoesNotAllocate) {
+  simbody_scenario_does_not_allocate("scenarios/hover_step.yaml", 19800);
+}
+
+TEST(TickPath, SimbodyWallPushDoesNotAllocate) {
+  simbody_scenario_does_not_allocate("scenarios/wall_push.yaml", 25800);
 }
 
 TEST(TickPath, HapticSingleAxisLoopDoesNotAllocate) {

@@ -6,6 +6,8 @@
 // is built, and wall_push must be deterministic.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <cmath>
 #include <yaml-cpp/yaml.h>
 
@@ -44,6 +46,9 @@ ScenarioRun run_and_expect_pass(const std::string& name, const std::vector<std::
         << YAML::Dump(e["measured"]) << ", " << e["bound"].as<std::string>() << " "
         << e["limit"].as<double>();
   }
+  // The real binary counted every operator new inside tick(): none may come
+  // from the heap (libomniexec's operator new, omniexec/scratch.hpp).
+  EXPECT_EQ(summary["tick_allocations"]["heap"].as<std::uint64_t>(), 0u) << name;
   return {summary, dir};
 }
 
@@ -85,7 +90,11 @@ TEST(ScenarioRuns, WallPushPassesOnSimbody) {
   if (test::run_cli({"plugins", "simbody"}, "scenario_runs").code != 0) {
     GTEST_SKIP() << "plugin simbody not built";
   }
-  run_and_expect_pass("wall_push", {"--set", "plant.plugin=simbody"});
+  const ScenarioRun run = run_and_expect_pass("wall_push", {"--set", "plant.plugin=simbody"});
+  // Simbody's temporaries (2 per realisation, one realisation per tick)
+  // came from the plant's scratch arena instead of the heap.
+  const auto ticks = run.summary["ticks"].as<std::uint64_t>();
+  EXPECT_EQ(run.summary["tick_allocations"]["scratch"].as<std::uint64_t>(), 2 * (ticks - 1));
 }
 
 TEST(ScenarioRuns, WallPushIsDeterministic) {

@@ -11,5 +11,7 @@
 
 namespace omniexec::test {
 extern thread_local bool t_counting;    ///< count allocations of this thread
-extern std::atomic<long> g_allocations; ///< allocations counted so far
+extern std::atomic<long> g_allocations; ///< heap allocations counted so far
+/// operator new calls of counting threads served by an omniexec::ScratchArena
+extern std::atomic<long> g_scratch_allocations;
 }  // namespace omniexec::test

@@ -24,6 +24,10 @@ target_include_directories(omniexec_simbody_vehicle PUBLIC ${CMAKE_CURRENT_SOURC
 # PRIVATE: Simbody's headers stay out of every consumer; its libraries are
 # still linked into them (a static library's link dependencies propagate).
 target_link_libraries(omniexec_simbody_vehicle PRIVATE SimTKsimbody)
+# omniexec/scratch.hpp (C++17-clean) and its arena in libomniexec, without
+# omniexec_core's usage requirements (they would make this library C++20).
+target_include_directories(omniexec_simbody_vehicle PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_link_libraries(omniexec_simbody_vehicle INTERFACE $<LINK_ONLY:omniexec_core>)
 
 omniexec_add_plugin(simbody SOURCES simbody.cpp
   LIBS omniexec_simbody_vehicle omniquad_model Eigen3::Eigen)

@@ -20,6 +20,8 @@
 
 #include <Simbody.h>
 
+#include "omniexec/scratch.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -37,6 +39,13 @@ namespace omniexec::simbody_plant {
 namespace {
 
 using SimTK::Real;
+
+// Simbody's temporaries per realisation are one Vector (2 blocks, under
+// 200 bytes): 64 KiB is ample, for the Integrators' per-step temporaries too.
+constexpr std::size_t kScratchBytes = 64 * 1024;
+// The own stepper's bound on the steps of one advance (a period is a whole
+// number of steps; a stray one more would be a bug, not a reason to spin).
+constexpr long kMaxStepsPerAdvance = 1000000;
 
 std::string text(double v) {
   char buf[32];
@@ -96,9 +105,9 @@ class VehicleForces final : public SimTK::Force::Custom::Implementation {
  public:
   VehicleForces(const Drive& drive, PeriodVariable& period, const SimTK::MobilizedBody& base,
                 const std::array<SimTK::MobilizedBody, kArms>& arms, const SimTK::Vec3& rotor_A,
-                const SimTK::Vec3& tip_B)
+                const SimTK::Vec3& tip_B, double base_weight, double arm_weight)
       : drive_(drive), period_(period), base_(base), arms_(arms), rotor_A_(rotor_A),
-        tip_B_(tip_B) {}
+        tip_B_(tip_B), base_weight_(0, 0, -base_weight), arm_weight_(0, 0, -arm_weight) {}
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
@@ -113,6 +122,8 @@ class VehicleForces final : public SimTK::Force::Custom::Implementation {
       const SimTK::Vec3 n_W = arm.getBodyRotation(s).z().asVec3();
       arm.applyForceToBodyPoint(s, rotor_A_, thrust[i] * n_W, body_forces);
       arm.applyBodyTorque(s, drag[i] * n_W, body_forces);
+      // Gravity at the arm group's centre of mass, its body origin.
+      body_forces[arm.getMobilizedBodyIndex()][1] += arm_weight_;
     }
     BodyKinematics kin;
     const SimTK::Transform& X_WB = base_.getBodyTransform(s);
@@ -126,7 +137,9 @@ class VehicleForces final : public SimTK::Force::Custom::Implementation {
     }
     BaseLoads loads{};
     drive_.base_loads(t, kin, loads);
-    const SimTK::Vec3 f_W(loads.force_W[0], loads.force_W[1], loads.force_W[2]);
+    // The base's loads at its origin, its centre of mass: plus its weight.
+    const SimTK::Vec3 f_W =
+        SimTK::Vec3(loads.force_W[0], loads.force_W[1], loads.force_W[2]) + base_weight_;
     const SimTK::Vec3 tau_W(loads.torque_W[0], loads.torque_W[1], loads.torque_W[2]);
     const SimTK::Vec3 f_tip_W(loads.tip_force_W[0], loads.tip_force_W[1], loads.tip_force_W[2]);
     base_.applyBodyTorque(s, tau_W, body_forces);
@@ -151,6 +164,8 @@ class VehicleForces final : public SimTK::Force::Custom::Implementation {
   std::array<SimTK::MobilizedBody, kArms> arms_;
   SimTK::Vec3 rotor_A_;
   SimTK::Vec3 tip_B_;
+  SimTK::Vec3 base_weight_;  // N, W: -m g z on each body at its centre of mass
+  SimTK::Vec3 arm_weight_;
 };
 
 }  // namespace
@@ -158,6 +173,11 @@ class VehicleForces final : public SimTK::Force::Custom::Implementation {
 struct VehicleModel::Impl {
   Impl(const VehicleModelConfig& c, const SolverConfig& s, const Drive& d)
       : config(c), solver(s), drive(d), matter(system), forces(system) {}
+
+  // Simbody's temporaries on the real-time path (simbody_vehicle.hpp).
+  // First member: destroyed last, after the Simbody objects whose blocks
+  // may come from it.
+  omniexec::ScratchArena scratch{kScratchBytes};
 
   VehicleModelConfig config;
   SolverConfig solver;
@@ -168,15 +188,51 @@ struct VehicleModel::Impl {
   SimTK::MobilizedBody::Free base;
   std::array<SimTK::MobilizedBody::Pin, kArms> arms;
   PeriodVariable period;  // filled in when the topology is realised
+  // Semi-explicit Euler is omniexec's own loop over Simbody's realisations
+  // (own_state, qdot); the other methods are Simbody's Integrators.
   std::unique_ptr<SimTK::Integrator> integrator;
+  SimTK::State own_state;
+  SimTK::Vector qdot;
+  int base_q0 = 0;  // the base quaternion's first index in q
+  long own_steps = 0;
+  long own_realizations = 0;
   bool initialized = false;
   char error[512] = "";
 
-  const SimTK::State& state() const { return integrator->getState(); }
+  bool own_stepper() const { return !integrator; }
+  const SimTK::State& state() const { return integrator ? integrator->getState() : own_state; }
+  SimTK::State& upd_state() { return integrator ? integrator->updAdvancedState() : own_state; }
 
   void fail(const char* what) noexcept {
     std::snprintf(error, sizeof(error), "simbody plant at t = %.9g: %s",
-                  initialized ? integrator->getTime() : 0.0, what);
+                  initialized ? state().getTime() : 0.0, what);
+  }
+
+  // One semi-explicit Euler step of h from the State's time t:
+  //   u(t+h) = u + h u'(t, q, u),   q(t+h) = q + h N(q) u(t+h),
+  // the base quaternion renormalised (Simbody's SemiExplicitEulerIntegrator
+  // takes the same step, and projects the quaternion only past a tolerance).
+  void own_step(double h, double t_end) {
+    SimTK::State& s = own_state;
+    system.realize(s, SimTK::Stage::Acceleration);
+    ++own_realizations;
+    // (Contiguous raw data: SimTK's checked element access costs more than
+    // the arithmetic.)
+    const double* udot = s.getUDot().getContiguousScalarData();  // before updU() invalidates it
+    SimTK::Vector& u = s.updU();
+    double* up = u.updContiguousScalarData();
+    for (int i = 0, n = u.size(); i < n; ++i) up[i] += h * udot[i];
+    matter.multiplyByN(s, false, u, qdot);  // Stage::Position is still valid
+    SimTK::Vector& q = s.updQ();
+    double* qp = q.updContiguousScalarData();
+    const double* qdp = qdot.getContiguousScalarData();
+    for (int i = 0, n = q.size(); i < n; ++i) qp[i] += h * qdp[i];
+    double* quat = qp + base_q0;
+    const double inv =
+        1.0 / std::sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
+    for (int i = 0; i < 4; ++i) quat[i] *= inv;
+    s.updTime() = t_end;
+    ++own_steps;
   }
 
   // The tilt joints' q and u from the servo model at the State's time.
@@ -240,18 +296,21 @@ VehicleModel::VehicleModel(const VehicleModelConfig& c, const SolverConfig& solv
       m.arms[static_cast<std::size_t>(i)] = pin;
       arm_handles[static_cast<std::size_t>(i)] = pin;
     }
-    if (c.gravity > 0.0) Force::Gravity(m.forces, m.matter, -ZAxis, c.gravity);
-    // The subsystem owns the implementation.
+    // Gravity is applied by VehicleForces, at each body's centre of mass
+    // (its frame origin): the same loads as a Force::Gravity element, which
+    // cost 10 % of a realisation for its own cache bookkeeping. The
+    // subsystem owns the implementation.
     Force::Custom(m.forces, new VehicleForces(drive, m.period, m.base, arm_handles,
                                               Vec3(c.rotor_distance - c.arm_group_com, 0, 0),
                                               Vec3(c.stick_tip_B[0], c.stick_tip_B[1],
-                                                   c.stick_tip_B[2])));
+                                                   c.stick_tip_B[2]),
+                                              c.base_mass * c.gravity,
+                                              c.arm_group_mass * c.gravity));
     m.system.realizeTopology();
 
     switch (solver.integrator) {
       case IntegratorKind::kSemiExplicitEuler:
-        m.integrator = std::make_unique<SemiExplicitEulerIntegrator>(m.system, solver.step);
-        break;
+        break;  // omniexec's own loop (Impl::own_step)
       case IntegratorKind::kRungeKutta2:
         m.integrator = std::make_unique<RungeKutta2Integrator>(m.system);
         break;
@@ -262,6 +321,7 @@ VehicleModel::VehicleModel(const VehicleModelConfig& c, const SolverConfig& solv
         m.integrator = std::make_unique<RungeKuttaMersonIntegrator>(m.system);
         break;
     }
+    if (m.integrator) {
     // Fixed steps (initial = minimum = maximum step: error control, where a
     // method has it, can neither shrink nor grow it), no interpolation: every
     // stepTo(t1) ends on t1 exactly, with the last step shortened to reach it.
@@ -275,6 +335,7 @@ VehicleModel::VehicleModel(const VehicleModelConfig& c, const SolverConfig& solv
     // changes nothing else; projecting at every step (a tolerance of 1e-9)
     // cost 2 us per advance more for the same trajectory.
     m.integrator->setConstraintTolerance(1e-6);
+    }
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::exception& e) {
@@ -297,7 +358,18 @@ void VehicleModel::reset(double t0, const BodyState& x0) {
     const Vec3 w_W = R_WB * Vec3(x0.w_WB_B[0], x0.w_WB_B[1], x0.w_WB_B[2]);
     m.base.setUToFitVelocity(s, SpatialVec(w_W, Vec3(x0.v_WB_W[0], x0.v_WB_W[1], x0.v_WB_W[2])));
     m.set_tilt_from_drive(s);  // at rest until the first period sets udot
-    m.integrator->initialize(s);
+    if (m.integrator) {
+      m.integrator->initialize(s);
+    } else {
+      m.own_state = s;
+      m.base_q0 = m.base.getFirstQIndex(m.own_state);
+      m.qdot.resize(m.own_state.getNQ());
+      m.own_steps = 0;
+      m.own_realizations = 0;
+      // Realise once here, so every cache entry exists before the real-time
+      // path runs (later realisations only refill them).
+      m.system.realize(m.own_state, Stage::Acceleration);
+    }
     m.initialized = true;
     m.error[0] = '\0';
   } catch (const std::exception& e) {
@@ -309,7 +381,7 @@ void VehicleModel::begin_period(double t1, const double* omega_cmd,
                                 const double* alpha_cmd) noexcept {
   Impl& m = *impl_;
   try {
-    SimTK::State& s = m.integrator->updAdvancedState();
+    SimTK::State& s = m.upd_state();
     const double t0 = s.getTime();
     PeriodValue& v = m.period.upd(s);
     for (int i = 0; i < kArms; ++i) {
@@ -336,6 +408,27 @@ bool VehicleModel::advance_to(double t1) noexcept {
   Impl& m = *impl_;
   if (m.error[0] != '\0') return false;
   try {
+    if (m.own_stepper()) {
+      // Simbody's temporaries (2 blocks per realisation) come from the
+      // scratch arena, not the heap. (Simbody's Integrators keep blocks
+      // alive from one step to the next, which would keep the arena from
+      // rewinding: they allocate from the heap, README.md "Allocations".)
+      omniexec::ScratchScope scratch(m.scratch);
+      // Fixed steps of `step`; the last one ends on t1 exactly (shortened,
+      // or absorbing a remainder below 1e-9 of a step).
+      double t = m.own_state.getTime();
+      long steps = 0;
+      while (t < t1) {
+        const double h = m.solver.step;
+        const bool last = t1 - t <= h * (1.0 + 1e-9);
+        m.own_step(last ? t1 - t : h, last ? t1 : t + h);
+        t = m.own_state.getTime();
+        if (++steps > kMaxStepsPerAdvance) {
+          m.fail("the integrator did not reach the end of the period");
+          return false;
+        }
+      }
+    } else {
     // stepTo() returns early at the start of a continuous interval (after
     // initialize) without advancing: loop until t1 is reached. Fixed steps:
     // at most ceil((t1 - t) / h) steps, plus that first return.
@@ -348,6 +441,7 @@ bool VehicleModel::advance_to(double t1) noexcept {
         m.fail("the integrator did not reach the end of the period");
         return false;
       }
+    }
     }
   } catch (const std::exception& e) {
     m.fail(e.what());
@@ -365,7 +459,7 @@ bool VehicleModel::advance_to(double t1) noexcept {
   return true;
 }
 
-double VehicleModel::time() const noexcept { return impl_->integrator->getTime(); }
+double VehicleModel::time() const noexcept { return impl_->state().getTime(); }
 
 void VehicleModel::body_state(BodyState& out) const noexcept {
   const Impl& m = *impl_;
@@ -412,10 +506,19 @@ void VehicleModel::central_momentum(double* L_W, double* P_W) const {
   }
 }
 
-long VehicleModel::realizations() const noexcept { return impl_->integrator->getNumRealizations(); }
-long VehicleModel::steps() const noexcept { return impl_->integrator->getNumStepsTaken(); }
+long VehicleModel::realizations() const noexcept {
+  return impl_->integrator ? impl_->integrator->getNumRealizations() : impl_->own_realizations;
+}
+long VehicleModel::steps() const noexcept {
+  return impl_->integrator ? impl_->integrator->getNumStepsTaken() : impl_->own_steps;
+}
 const char* VehicleModel::method_name() const noexcept {
-  return impl_->integrator->getMethodName();
+  return impl_->integrator ? impl_->integrator->getMethodName() : "SemiExplicitEuler";
+}
+ScratchUse VehicleModel::scratch_use() const noexcept {
+  const omniexec::ScratchArena::Stats st = impl_->scratch.stats();
+  return {static_cast<long>(st.allocations), static_cast<long>(st.overflows),
+          static_cast<long>(st.high_water), static_cast<long>(st.capacity)};
 }
 const char* VehicleModel::last_error() const noexcept { return impl_->error; }
 

@@ -28,10 +28,11 @@
 //
 // Real-time boundary: the constructor and reset() allocate and may throw
 // std::runtime_error; begin_period(), advance_to() and the noexcept
-// accessors allocate nothing of their own (Simbody 3.7's forward dynamics
-// itself allocates a temporary vector in every realisation of the
-// accelerations, and its integrators a few more per step: README.md,
-// "Allocations").
+// accessors allocate nothing from the heap. Simbody 3.7 itself builds a
+// temporary Vector in every realisation of the accelerations (and its
+// Integrators more per step): advance_to() runs inside an
+// omniexec::ScratchScope, so those come from the model's preallocated
+// scratch arena (omniexec/scratch.hpp; README.md, "Allocations").
 #pragma once
 
 #include <cstdint>
@@ -55,10 +56,13 @@ struct VehicleModelConfig {
   double stick_tip_B[3] = {0.3, 0.0, 0.0};         ///< m, where Drive's tip force acts, in B
 };
 
-/// Simbody's fixed-step integrators (no error control is used: each takes
-/// exactly one step of `step` seconds at a time).
+/// Fixed-step integrators (no error control is used: each takes exactly one
+/// step of `step` seconds at a time).
 enum class IntegratorKind : std::uint8_t {
-  kSemiExplicitEuler,  ///< SemiExplicitEulerIntegrator: 1st order, 1 evaluation per step
+  /// Semi-explicit Euler, 1st order, 1 realisation per step: omniexec's own
+  /// loop over Simbody's realisations (the step of Simbody's
+  /// SemiExplicitEulerIntegrator without its per-step bookkeeping)
+  kSemiExplicitEuler,
   kRungeKutta2,        ///< RungeKutta2Integrator (explicit trapezoid), 2 evaluations
   kRungeKutta3,        ///< RungeKutta3Integrator, 3 evaluations
   kRungeKuttaMerson,   ///< RungeKuttaMersonIntegrator (4th order), 5 evaluations
@@ -110,6 +114,14 @@ struct BodyState {
   double w_WB_B[3];
 };
 
+/// What the scratch arena served (omniexec::ScratchArena::Stats, cumulative).
+struct ScratchUse {
+  long allocations;  ///< Simbody's temporaries served from the arena
+  long overflows;    ///< those that did not fit and went to the heap
+  long high_water;   ///< bytes
+  long capacity;     ///< bytes
+};
+
 class VehicleModel {
  public:
   /// Non-real-time. Builds the multibody system once (topology, bodies,
@@ -156,8 +168,9 @@ class VehicleModel {
   /// Non-real-time (diagnostics). Angular momentum about the system's centre
   /// of mass [N m s] and linear momentum [kg m/s] of all five bodies, in W.
   void central_momentum(double* L_W, double* P_W) const;
-  long realizations() const noexcept;  ///< cumulative, Simbody's count
+  long realizations() const noexcept;  ///< cumulative realisations of the accelerations (Integrators: Simbody's count)
   long steps() const noexcept;         ///< cumulative integrator steps
+  ScratchUse scratch_use() const noexcept;
   const char* method_name() const noexcept;
   /// The last failure as text ("" when none).
   const char* last_error() const noexcept;
