@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "clock.hpp"
+#include "omniexec/scratch.hpp"
 #include "expr.hpp"
 #include "json.hpp"
 #include "params.hpp"
@@ -149,6 +150,14 @@ struct Executive::Impl {
   std::int64_t deadline_misses = 0;
   std::int64_t consecutive_misses = 0;
   std::uint64_t dropped_rows = 0;
+  // operator new calls inside tick(), on the tick thread (omniexec/scratch.hpp)
+  std::uint64_t tick_heap_allocations = 0;
+  std::uint64_t tick_scratch_allocations = 0;
+  void count_allocations(const ThreadAllocationCounts& before) noexcept {
+    const ThreadAllocationCounts now = thread_allocation_counts();
+    tick_heap_allocations += now.heap - before.heap;
+    tick_scratch_allocations += now.scratch - before.scratch;
+  }
   std::int64_t param_refused = 0;  // timeline param events a plugin refused
   Histogram tick_timing;
   std::int64_t tick = 0;
@@ -898,6 +907,7 @@ bool Executive::tick() noexcept {
   if (!m.started || m.finished || m.failed || m.tick > m.n_ticks) return false;
   const std::int64_t k = m.tick;
   const std::int64_t tick_start = monotonic_ns();
+  const ThreadAllocationCounts allocations_before = thread_allocation_counts();
   m.t = static_cast<double>(k) / m.scenario.rate_hz;
 
   // 1. timeline
@@ -985,12 +995,14 @@ bool Executive::tick() noexcept {
     m.plant->timing.record(monotonic_ns() - t0);
     if (!ok) {
       m.failed = true;
+      m.count_allocations(allocations_before);
       m.last_tick_ns = monotonic_ns() - tick_start;
       m.tick_timing.record(m.last_tick_ns);
       ++m.tick;
       return false;
     }
   }
+  m.count_allocations(allocations_before);
   m.last_tick_ns = monotonic_ns() - tick_start;
   m.tick_timing.record(m.last_tick_ns);
   ++m.tick;
@@ -1112,6 +1124,8 @@ RunSummary Executive::finish() {
     r.log_path = m.recorder->path();
   }
   r.log_rows_dropped = m.dropped_rows;
+  r.tick_heap_allocations = m.tick_heap_allocations;
+  r.tick_scratch_allocations = m.tick_scratch_allocations;
   r.param_events_refused = m.param_refused;
   const bool complete = !m.failed && !m.interrupted && m.error.empty();
   bool all = complete;
@@ -1221,6 +1235,12 @@ std::string summary_json(const Scenario& s, const RunSummary& r) {
   j.value("file", r.log_path);
   j.value("rows", r.log_rows);
   j.value("rows_dropped", r.log_rows_dropped);
+  j.end_object();
+  // operator new on the tick thread inside tick(): from the heap, and from
+  // plugins' scratch arenas (omniexec/scratch.hpp); malloc() is not seen.
+  j.begin_object("tick_allocations");
+  j.value("heap", r.tick_heap_allocations);
+  j.value("scratch", r.tick_scratch_allocations);
   j.end_object();
   auto list = [&](const char* key, const std::vector<ExpectationResult>& v, bool bounded) {
     j.begin_array(key);

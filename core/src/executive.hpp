@@ -67,6 +67,12 @@ struct RunSummary {
   RealtimeReport realtime;            ///< paced clocks: what the system granted
   std::uint64_t log_rows = 0;
   std::uint64_t log_rows_dropped = 0;
+  /// operator new calls inside tick() on the tick thread: from the heap (a
+  /// real-time path should show 0), and served by scratch arenas
+  /// (omniexec/scratch.hpp). Counted by libomniexec's operator new; zero in
+  /// a program that replaces operator new itself. malloc() is not seen.
+  std::uint64_t tick_heap_allocations = 0;
+  std::uint64_t tick_scratch_allocations = 0;
   std::int64_t param_events_refused = 0;
   std::vector<SwapReport> swaps;  ///< timeline swap events, in scenario order  ///< timeline param events whose set_param() said no
   std::string log_path;

@@ -79,6 +79,9 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
                 static_cast<long long>(t.histogram.quantile(0.99)),
                 static_cast<long long>(t.histogram.max()));
   }
+  std::printf("  allocations in the tick: %llu from the heap, %llu from scratch arenas\n",
+              static_cast<unsigned long long>(r.tick_heap_allocations),
+              static_cast<unsigned long long>(r.tick_scratch_allocations));
   std::printf("  wrote %s (%llu rows) and %s\n",
               r.log_path.empty() ? "no log" : r.log_path.c_str(),
               static_cast<unsigned long long>(r.log_rows), (out / "summary.json").c_str());
