@@ -485,3 +485,49 @@ TEST_F(ExprFrames, IndexAfterParenthesesAndCalls) {
 
 }  // namespace
 }  // namespace omniexec
+
+namespace omniexec {
+namespace {
+
+// SettlingTime (the stat settling_time): samples every 1 ms from t0 = 1 s.
+TEST(SettlingTime, TimeFromTheWindowStartToTheFinalRunInsideTheBand) {
+  constexpr double kT = 1e-3;
+  constexpr double kTol = 1e-12;
+  // e(t) = 1 - (t - 1) / 0.5 down to 0 at 1.5 s, then 0: inside |e| <= 0.1
+  // from e = 0.1, i.e. t = 1.45 s (the first tick with e <= 0.1): 0.45 s.
+  SettlingTime ramp(0.1, 1.0);
+  for (int k = 1000; k <= 3000; ++k) {
+    const double t = k * kT;
+    ramp.sample(t, std::max(0.0, 1.0 - (t - 1.0) / 0.5));
+  }
+  EXPECT_NEAR(ramp.result(), 0.45, 1e-3 + kTol);
+  // Leaving the band and coming back: the last entry counts (at 2.2 s).
+  SettlingTime back(0.1, 1.0);
+  for (int k = 1000; k <= 3000; ++k) {
+    const double t = k * kT;
+    back.sample(t, (k >= 2000 && k < 2200) ? -0.5 : 0.0);  // an excursion to -0.5 from 2.0 to 2.2 s
+  }
+  EXPECT_NEAR(back.result(), 1.2, kTol);
+  // Always inside: 0 (also on the band's edge, |e| = band).
+  SettlingTime inside(0.1, 1.0);
+  for (int k = 1000; k <= 1100; ++k) inside.sample(k * kT, k % 2 ? 0.1 : -0.1);
+  EXPECT_EQ(inside.result(), 0.0);
+  // Outside at the last sample: not settled.
+  SettlingTime late(0.1, 1.0);
+  for (int k = 1000; k <= 1100; ++k) late.sample(k * kT, k == 1100 ? 0.2 : 0.0);
+  EXPECT_TRUE(std::isnan(late.result()));
+  // A non-finite sample, or no sample at all: NaN.
+  SettlingTime bad(0.1, 1.0);
+  bad.sample(1.0, std::numeric_limits<double>::quiet_NaN());
+  bad.sample(1.001, 0.0);
+  EXPECT_TRUE(std::isnan(bad.result()));
+  EXPECT_TRUE(std::isnan(SettlingTime(0.1, 1.0).result()));
+  // A zero band settles only on exact zeros.
+  SettlingTime zero(0.0, 0.0);
+  zero.sample(0.0, 1e-300);
+  zero.sample(0.5, 0.0);
+  EXPECT_EQ(zero.result(), 0.5);
+}
+
+}  // namespace
+}  // namespace omniexec

@@ -250,6 +250,45 @@ TEST(Scenario, ExpectationErrors) {
   EXPECT_NE(err.find("unknown stat 'rms' (use p50, p99, p99.9, max, mean or count)"), std::string::npos) << err;
 }
 
+TEST(Scenario, SettlingTimeNeedsABandAndMeasuresTheRun) {
+  std::string err = error_of("st1", kBase + "metrics:\n  - {metric: 'x.value', stat: settling_time}\n");
+  EXPECT_NE(err.find("st1.yaml:16:31: metrics[0].stat: stat settling_time needs 'band: x'"), std::string::npos) << err;
+  err = error_of("st2", kBase + "metrics:\n  - {metric: 'x.value', stat: settling_time, band: -1}\n");
+  EXPECT_NE(err.find("st2.yaml:16:52: metrics[0].band: band -1 must be finite and >= 0"), std::string::npos) << err;
+  err = error_of("st3", kBase + "expect:\n  - {metric: 'x.value', stat: max, band: 1, below: 2}\n");
+  EXPECT_NE(err.find("st3.yaml:16:42: expect[0].band: 'band' is only for stat settling_time (this one is 'max')"),
+            std::string::npos) << err;
+  err = error_of("st4", kBase + "metrics:\n  - {metric: 'x.value', stat: median}\n");
+  EXPECT_NE(err.find("(use final, max, min, mean, rms, max_abs or settling_time)"), std::string::npos) << err;
+  // A run: x' = 2 (the relay sends one + 1), x(0) = 0, for 1 s at 1 kHz.
+  // |1 - x| <= 0.1 from x = 0.9 (t = 0.45 s) to x = 1.1 (t = 0.55 s), then
+  // outside: not settled over [0, 1]; over [0, 0.5] it settles 0.45 s after
+  // the start, over [0.2, 0.5] 0.25 s after its start.
+  const std::string text =
+      "name: settle\nduration: 1.0\nplant: {plugin: integrator, remap: {u: rate_cmd}}\n"
+      "signals:\n  one: {type: scalar, init: {value: 1}}\n"
+      "tasks:\n  a: {plugin: relay, params: {mass: 1}, remap: {in: one, out: rate_cmd}}\n"
+      "record: {enabled: false}\n"
+      "expect:\n  - {name: settles, metric: '1 - x.value', stat: settling_time, band: 0.1, window: [0, 0.5], below: 0.46}\n"
+      "metrics:\n"
+      "  - {name: whole, metric: '1 - x.value', stat: settling_time, band: 0.1}\n"
+      "  - {name: late, metric: '1 - x.value', stat: settling_time, band: 0.1, window: [0.2, 0.5]}\n";
+  PluginLoader loader;
+  Executive exec(load_scenario(file_with("settle", text)), loader);
+  exec.start("");
+  exec.run();
+  const RunSummary r = exec.finish();
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_EQ(r.expectations.size(), 1u);
+  ASSERT_EQ(r.metrics.size(), 2u);
+  constexpr double kTick = 1.5e-3;  // the value is the time of a tick: within a tick of the closed form
+  EXPECT_NEAR(r.expectations[0].measured, 0.45, kTick);
+  EXPECT_TRUE(r.expectations[0].pass);
+  EXPECT_TRUE(std::isnan(r.metrics[0].measured));
+  EXPECT_NEAR(r.metrics[1].measured, 0.25, kTick);
+  EXPECT_NEAR(r.metrics[1].measured + 0.2, r.expectations[0].measured, 1e-9);
+}
+
 TEST(Scenario, QuaternionFieldsTakeRollPitchYaw) {
   const std::string path = file_with("rpy", kBase +
       "initial_state: {p_WB: [1, 2, 3], q_WB: {rpy: [0, 0, 1.0]}}\n");

@@ -84,10 +84,14 @@ struct Accumulator {
   double sum = 0, sumsq = 0, max = -std::numeric_limits<double>::infinity(),
          min = std::numeric_limits<double>::infinity(), max_abs = 0, last = 0;
   bool nonfinite = false;
+  bool settling = false;  // stat settling_time
+  double rate = 1;        // base rate, Hz: tick k is at t = k / rate
+  SettlingTime settle;
 
   void sample(std::int64_t k) noexcept {
     if (timing || k < first_tick || k > last_tick) return;
     const double v = expr.evaluate();
+    if (settling) settle.sample(static_cast<double>(k) / rate, v);
     if (!std::isfinite(v)) nonfinite = true;
     ++n;
     sum += v;
@@ -104,6 +108,7 @@ struct Accumulator {
     if (stat == "min") return min;
     if (stat == "mean") return sum / static_cast<double>(n);
     if (stat == "rms") return std::sqrt(sumsq / static_cast<double>(n));
+    if (stat == "settling_time") return settle.result();
     return max_abs;
   }
 };
@@ -727,6 +732,9 @@ void Executive::Impl::compile_expectations() {
     }
     acc.first_tick = tick_at(e.t0, scenario.rate_hz);
     acc.last_tick = static_cast<std::int64_t>(std::floor(e.t1 * scenario.rate_hz + 1e-6));
+    acc.rate = scenario.rate_hz;
+    acc.settling = e.stat == "settling_time";
+    acc.settle = SettlingTime(e.band, e.t0);
     return acc;
   };
   for (const auto& e : scenario.expectations) expectations.push_back(compile(e));
@@ -1233,6 +1241,7 @@ std::string summary_json(const Scenario& s, const RunSummary& r) {
         j.value("timing", e.config.timing);
       }
       j.value("stat", e.config.stat);
+      if (e.config.stat == "settling_time") j.value("band", e.config.band);
       j.begin_array("window");
       j.value("", e.config.t0);
       j.value("", e.config.t1);

@@ -26,8 +26,10 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -118,6 +120,45 @@ class Expression {
   std::string text_;
   std::vector<detail::ExprInstr> program_;
   mutable std::array<std::array<double, kMaxSize>, kMaxDepth> stack_{};
+};
+
+/// The settling time of an expression's samples over a window (the metric
+/// and expectation stat `settling_time`, docs/scenarios.md): the time, from
+/// the window's start t0, of the first sample from which every sample to the
+/// end of the window is inside the band, |v| <= band. 0 when every sample is
+/// inside; NaN when the last sample is outside (not settled), when a sample
+/// is not finite, or without samples. A typical use: the norm of a tracking
+/// error after a step at t0.
+class SettlingTime {
+ public:
+  SettlingTime() = default;
+  /// `band` >= 0, in the units of the samples; `t0` the window's start, s.
+  SettlingTime(double band, double t0) : band_(band), t0_(t0) {}
+
+  /// REAL-TIME: no allocation, no exception. Samples in time order.
+  void sample(double t, double v) noexcept {
+    const bool finite = std::isfinite(v);
+    if (!finite) nonfinite_ = true;
+    const bool inside = finite && std::fabs(v) <= band_;
+    if (inside && !inside_) entered_ = t;  // a new run of samples inside the band
+    inside_ = inside;
+    any_ = true;
+  }
+
+  /// Seconds from t0 to the start of the final run inside the band.
+  double result() const noexcept {
+    if (!any_ || nonfinite_ || !inside_) return std::numeric_limits<double>::quiet_NaN();
+    const double s = entered_ - t0_;
+    return s > 0 ? s : 0.0;
+  }
+
+ private:
+  double band_ = 0;
+  double t0_ = 0;
+  double entered_ = 0;
+  bool inside_ = false;
+  bool any_ = false;
+  bool nonfinite_ = false;
 };
 
 }  // namespace omniexec

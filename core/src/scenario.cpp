@@ -257,9 +257,9 @@ ExpectationConfig read_expectation(const Locator& loc, const YAML::Node& n, cons
   e.key = key;
   e.where = loc.at(n, key);
   if (bounded) {
-    check_keys(loc, n, key, {"name", "metric", "timing", "stat", "window", "below", "above"});
+    check_keys(loc, n, key, {"name", "metric", "timing", "stat", "window", "band", "below", "above"});
   } else {
-    check_keys(loc, n, key, {"name", "metric", "timing", "stat", "window"});
+    check_keys(loc, n, key, {"name", "metric", "timing", "stat", "window", "band"});
   }
   if (present(n["metric"]) == present(n["timing"])) {
     loc.fail(n, key,
@@ -276,15 +276,30 @@ ExpectationConfig read_expectation(const Locator& loc, const YAML::Node& n, cons
                               : (e.metric.empty() ? "timing " + e.timing : e.metric);
   if (present(n["stat"])) {
     e.stat = read_string(loc, n["stat"], key + ".stat");
-    static const std::vector<std::string> kStats = {"final", "max", "min", "mean", "rms", "max_abs"};
+    static const std::vector<std::string> kStats = {"final", "max",     "min",
+                                                    "mean",  "rms",     "max_abs",
+                                                    "settling_time"};
     static const std::vector<std::string> kTimingStats = {"p50", "p99", "p99.9", "max", "mean", "count"};
     const auto& stats = e.timing.empty() ? kStats : kTimingStats;
     if (std::find(stats.begin(), stats.end(), e.stat) == stats.end()) {
       loc.fail(n["stat"], key + ".stat",
                "unknown stat '" + e.stat + "' (use " +
-                   (e.timing.empty() ? std::string("final, max, min, mean, rms or max_abs")
+                   (e.timing.empty() ? std::string("final, max, min, mean, rms, max_abs or settling_time")
                                      : std::string("p50, p99, p99.9, max, mean or count")) + ")");
     }
+  }
+  // settling_time: the time from the window's start after which |value| stays <= band.
+  if (e.stat == "settling_time") {
+    if (!present(n["band"])) {
+      loc.fail(n["stat"], key + ".stat",
+               "stat settling_time needs 'band: x' (|value| <= x counts as settled, in the metric's units)");
+    }
+    e.band = read_double(loc, n["band"], key + ".band");
+    if (!std::isfinite(e.band) || e.band < 0) {
+      loc.fail(n["band"], key + ".band", "band " + format_double(e.band) + " must be finite and >= 0");
+    }
+  } else if (present(n["band"])) {
+    loc.fail(n["band"], key + ".band", "'band' is only for stat settling_time (this one is '" + e.stat + "')");
   }
   e.t0 = 0;
   e.t1 = duration;

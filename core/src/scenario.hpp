@@ -67,7 +67,8 @@ struct ExpectationConfig {
   /// run from the timing accounting (stat p50|p99|p99.9|max|mean|count;
   /// durations in s).
   std::string timing;
-  std::string stat = "final";  ///< final|max|min|mean|rms|max_abs
+  std::string stat = "final";  ///< final|max|min|mean|rms|max_abs|settling_time
+  double band = 0;     ///< settling_time only: |value| <= band is settled (metric units)
   double t0 = 0;
   double t1 = 0;       ///< window, s; default the whole run
   enum class Bound { kNone, kBelow, kAbove } bound = Bound::kNone;
