@@ -1,8 +1,10 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 // scenarios/sweeps/servo_lag_vs_k_yaw.yaml through `omniexec sweep`: 40 runs
-// (about 5 s on 2 cores); the result docs/sweeps.md states: with 4x the
+// (about 5 s on 2 cores); the results docs/sweeps.md states: with 4x the
 // nominal servo lag, yaw through the tilts (k_yaw = 1) diverges after a yaw
-// step, k_yaw <= 0.75 stays calm; at nominal lag every k_yaw is calm.
+// step, k_yaw <= 0.75 stays calm; in the gusty wind that twists the body the
+// other end is lost (k_yaw <= 0.5 saturates the rotors), k_yaw = 1 stays;
+// at nominal lag every k_yaw is calm in both, and the wind does excite yaw.
 #include <gtest/gtest.h>
 
 #include "support.hpp"
@@ -17,7 +19,9 @@ TEST(SweepScenario, ServoLagVsKYaw) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto rows = test::lines(test::read_file(dir / "results.csv"));
   ASSERT_EQ(rows.size(), 41u);
-  EXPECT_EQ(rows[0], "run,scenario,servo_lag,k_yaw,exit,ok,yaw_rate_rms,yaw_rate_max_late,final_yaw_error,max_tilt,error");
+  EXPECT_EQ(rows[0],
+            "run,scenario,servo_lag,k_yaw,exit,ok,yaw_rate_rms,yaw_rate_max_late,final_yaw_error,max_tilt,"
+            "max_yaw_deflection,error");
   auto rms = [&](const std::string& prefix) {
     for (const auto& row : rows) {
       if (row.find(prefix) == 4) {
@@ -33,6 +37,14 @@ TEST(SweepScenario, ServoLagVsKYaw) {
   EXPECT_LT(rms("yaw_step,4x,0.75,"), 0.01);
   EXPECT_LT(rms("yaw_step,4x,0,"), 0.01);
   for (const char* k : {"0", "0.5", "1"}) EXPECT_LT(rms(std::string("yaw_step,nominal,") + k + ","), 0.01) << k;
+  // The wind's twist and gust move the yaw (rad/s RMS about 0.02), calmly at nominal lag.
+  for (const char* k : {"0", "0.5", "1"}) {
+    EXPECT_GT(rms(std::string("hover_wind,nominal,") + k + ","), 0.01) << k;
+    EXPECT_LT(rms(std::string("hover_wind,nominal,") + k + ","), 0.05) << k;
+  }
+  EXPECT_GT(rms("hover_wind,4x,0,"), 1.0);   // lost: the rotors saturate after the gust
+  EXPECT_GT(rms("hover_wind,4x,0.5,"), 1.0);
+  EXPECT_LT(rms("hover_wind,4x,1,"), 0.5);   // kept (a slowly decaying oscillation)
 }
 
 }  // namespace
