@@ -64,6 +64,18 @@ metrics:
   - name: rms_position_error
     metric: norm(state.p_WB - reference.p_WB)
     stat: rms
+  - name: settling_time
+    # s after the step at 3 s until the position stays within 2 cm (of a
+    # 1.22 m step), up to the tick before the push at 12 s
+    metric: norm(state.p_WB - reference.p_WB)
+    stat: settling_time
+    band: 0.02                          # m
+    window: [3.0, 11.999]
+  - name: push_deflection
+    # m: the largest position error under the 5 N push (1 / K_x = 0.265 m at rest)
+    metric: norm(state.p_WB - reference.p_WB)
+    stat: max
+    window: [12.0, 16.0]
   - name: max_roll
     metric: abs(roll(state.q_WB))
     stat: max

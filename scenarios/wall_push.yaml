@@ -100,6 +100,30 @@ expect:
     below: 0.01                         # m
 
 metrics:
+  - name: rms_position_error
+    # m: tracking in free flight, from the move to the wall (1 s) to the approach (6 s)
+    metric: norm(state.p_WB - reference.p_WB)
+    stat: rms
+    window: [1.0, 6.0]
+  - name: settling_time
+    # s after the move at 1 s until the position stays within 2 cm (of the 1 m
+    # move), up to the tick before the approach at 6 s (its sample already sees
+    # the new reference)
+    metric: norm(state.p_WB - reference.p_WB)
+    stat: settling_time
+    band: 0.02                          # m
+    window: [1.0, 5.999]
+  - name: push_force_error
+    # N: mean normal force minus the 5 N the push asks for (K_x * 0.265 m), in steady contact
+    metric: contact_normal_force.value - 5.0
+    stat: mean
+    window: [10.0, 20.0]
+  - name: force_settling_time
+    # s after the push starts (8 s) until the normal force stays within 5 % of 5 N
+    metric: contact_normal_force.value - 5.0
+    stat: settling_time
+    band: 0.25                          # N
+    window: [8.0, 20.0]
   - name: mean_alpha_1
     # the paper reports alpha_1 averaging 0.05 rad while pushing
     metric: actuator_state.alpha[0]

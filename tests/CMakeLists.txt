@@ -61,3 +61,10 @@ omniexec_core_test(report_test SOURCES report_test.cpp LABELS "unit;cli")
 omniexec_core_test(sweep_test SOURCES sweep_test.cpp LABELS "unit;cli")
 omniexec_core_test(sweep_scenario_test SOURCES sweep_scenario_test.cpp LABELS "scenario")
 add_dependencies(sweep_scenario_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
+# scenarios/sweeps/plugin_swap.yaml: 16 runs, half of them on the Simbody plant (skipped where it is not built).
+omniexec_core_test(sweep_plugin_swap_test SOURCES sweep_plugin_swap_test.cpp LABELS "scenario;slow")
+add_dependencies(sweep_plugin_swap_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
+  omniexec_plugin_pd_geometric omniexec_plugin_omni_static)
+if(TARGET omniexec_plugin_simbody)
+  add_dependencies(sweep_plugin_swap_test omniexec_plugin_simbody)
+endif()
