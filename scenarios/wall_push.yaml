@@ -160,7 +160,39 @@ metrics:
     metric: max(max(abs(actuator_state.alpha[0]), abs(actuator_state.alpha[1])), max(abs(actuator_state.alpha[2]), abs(actuator_state.alpha[3])))
     stat: max
 
+derived:
+  yaw: {expr: "yaw(state.q_WB)", unit: rad}
+  yaw_ref: {expr: "yaw(reference.q_WB)", unit: rad}
+  roll: {expr: "roll(state.q_WB)", unit: rad}
+  pitch: {expr: "pitch(state.q_WB)", unit: rad}
+
 plots:                      # OUT/plots/<name>.png after the run (gnuplot)
+  - name: position
+    title: position and reference (W); the tip touches the wall at x = 1.2 m
+    ylabel: m
+    series:
+      - {column: reference.p_WB.x, style: dotted, label: x_ref}
+      - {column: state.p_WB.x, label: x}
+      - {column: reference.p_WB.y, style: dotted, label: y_ref}
+      - {column: state.p_WB.y, label: y}
+      - {column: reference.p_WB.z, style: dotted, label: z_ref}
+      - {column: state.p_WB.z, label: z}
+  - name: attitude
+    title: roll, pitch, yaw (ZYX) and the yaw reference
+    ylabel: rad
+    series:
+      - {column: derived.yaw_ref, style: dotted, label: yaw_ref}
+      - {column: derived.yaw, label: yaw}
+      - {column: derived.roll, label: roll}
+      - {column: derived.pitch, label: pitch}
+  - name: rotor_speeds
+    title: rotor speeds (actual)
+    ylabel: rad/s
+    series:
+      - {column: actuator_state.omega.0, label: omega_1}
+      - {column: actuator_state.omega.1, label: omega_2}
+      - {column: actuator_state.omega.2, label: omega_3}
+      - {column: actuator_state.omega.3, label: omega_4}
   - name: contact_force
     title: contact, normal force and the external force in B, estimated (dotted) and true
     ylabel: N

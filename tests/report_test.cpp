@@ -54,6 +54,7 @@ TEST(Report, HtmlNamesEveryExpectationAndShowsEveryPng) {
     const std::string data = test::read_file(e.path());
     EXPECT_GT(data.size(), 1000u) << e.path();
     EXPECT_EQ(data.substr(0, 8), kPngSignature) << e.path();
+    EXPECT_EQ(test::png_problem(data, 1000, 520), "") << e.path();  // gnuplot's pngcairo size 1000,520
     EXPECT_NE(page.find("<img src=\"plots/" + e.path().filename().string() + "\""), std::string::npos)
         << e.path().filename();
   }

@@ -47,7 +47,26 @@ ScenarioRun run_and_expect_pass(const std::string& name, const std::vector<std::
   return {summary, dir};
 }
 
-TEST(ScenarioRuns, HoverStepPasses) { run_and_expect_pass("hover_step"); }
+// The run report's plots: each named PNG (and the timing histograms) is a
+// complete PNG of gnuplot's 1000 x 520 pixels, shown in report.html.
+void expect_plots(const ScenarioRun& run, const std::vector<std::string>& names) {
+  const std::string page = test::read_file(run.dir / "report.html");
+  std::vector<std::string> all = names;
+  all.push_back("timing");
+  for (const auto& n : all) {
+    const auto png = run.dir / "plots" / (n + ".png");
+    ASSERT_TRUE(std::filesystem::exists(png)) << png;
+    EXPECT_EQ(test::png_problem(test::read_file(png), 1000, 520), "") << png;
+    EXPECT_NE(page.find("<img src=\"plots/" + n + ".png\""), std::string::npos) << n;
+  }
+}
+
+// Position and attitude with references, rotor speeds and tilt angles, the
+// estimated vs true external force, the timing histograms.
+TEST(ScenarioRuns, HoverStepPasses) {
+  expect_plots(run_and_expect_pass("hover_step"),
+               {"position", "attitude", "rotor_speeds", "tilt_angles", "external_force"});
+}
 
 TEST(ScenarioRuns, HoverTiltedPasses) { run_and_expect_pass("hover_tilted"); }
 
@@ -76,6 +95,8 @@ TEST(ScenarioRuns, WallPushPasses) {
         "truth_wrench.f.x [N]", "wrench_est.f.x [N]"}) {
     EXPECT_NE(header.find(column), std::string::npos) << column << " missing from " << header;
   }
+  expect_plots(run, {"position", "attitude", "rotor_speeds", "tilt_angles", "contact_force", "approach",
+                     "penetration"});
 }
 
 // The same scenario on the Simbody plant, one line swapped (the contact law

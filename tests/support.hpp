@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <thread>
 #include <filesystem>
@@ -135,6 +136,50 @@ inline void interrupt_run(int sig, const std::string& scenario_text,
   // Every recorded row is one tick apart at 100 Hz: no row lost in between.
   const auto all = lines(read_file(std::filesystem::path(out) / "log.csv"));
   EXPECT_NEAR(std::stod(all.back().substr(0, all.back().find(','))), 0.01 * static_cast<double>(rows - 1), 1e-9);
+}
+
+// A PNG file's structure (PNG spec, ISO/IEC 15948): the signature, then
+// chunks of [length, type, data, CRC-32 of type and data], the first IHDR
+// (13 bytes: width, height, ...), at least one IDAT, the last IEND. Returns
+// "" when `data` is such a file of width x height pixels, else what is wrong.
+inline std::string png_problem(const std::string& data, std::uint32_t width, std::uint32_t height) {
+  static const std::string kSignature("\x89PNG\r\n\x1a\n", 8);
+  if (data.size() < 8 || data.compare(0, 8, kSignature) != 0) return "no PNG signature";
+  auto u32 = [&](std::size_t at) {
+    return (std::uint32_t(std::uint8_t(data[at])) << 24) | (std::uint32_t(std::uint8_t(data[at + 1])) << 16) |
+           (std::uint32_t(std::uint8_t(data[at + 2])) << 8) | std::uint32_t(std::uint8_t(data[at + 3]));
+  };
+  auto crc32 = [&](std::size_t at, std::size_t n) {  // reflected, polynomial 0xEDB88320
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (std::size_t i = at; i < at + n; ++i) {
+      c ^= std::uint8_t(data[i]);
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  std::size_t at = 8, idat = 0;
+  std::string first, last;
+  while (at + 12 <= data.size()) {
+    const std::uint32_t n = u32(at);
+    if (at + 12 + n > data.size()) return "chunk at byte " + std::to_string(at) + " runs past the end";
+    const std::string type = data.substr(at + 4, 4);
+    if (crc32(at + 4, 4 + n) != u32(at + 8 + n)) return "bad CRC in chunk " + type;
+    if (first.empty()) {
+      first = type;
+      if (type != "IHDR" || n != 13) return "the first chunk is not a 13-byte IHDR";
+      if (u32(at + 8) != width || u32(at + 12) != height) {
+        return "size " + std::to_string(u32(at + 8)) + "x" + std::to_string(u32(at + 12)) + ", expected " +
+               std::to_string(width) + "x" + std::to_string(height);
+      }
+    }
+    if (type == "IDAT") ++idat;
+    last = type;
+    at += 12 + n;
+  }
+  if (at != data.size()) return "trailing bytes after the last chunk";
+  if (idat == 0) return "no IDAT chunk";
+  if (last != "IEND") return "the last chunk is not IEND";
+  return "";
 }
 
 // summary.json without the lines that depend on the wall clock.
