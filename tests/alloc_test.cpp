@@ -72,7 +72,8 @@ TEST(TickPath, ExamplePidScenarioDoesNotAllocate) {
 TEST(TickPath, OmniQuadHoverStepDoesNotAllocate) {
   // The vehicle stack: momentum observer, impedance controller, omni_static
   // allocator and the CVODE plant with its actuator models, through the
-  // position/yaw step (t = 3 s) and the push pulse (t = 12..14 s).
+  // position/yaw step (t = 3 s) and the push pulse (t = 12..14 s); its
+  // metrics include a settling_time.
   PluginLoader loader;
   Executive exec(load_scenario(test::source_path("scenarios/hover_step.yaml")), loader);
   const auto dir = test::temp_dir("alloc_hover");
@@ -125,7 +126,8 @@ TEST(TickPath, TestPluginScenarioWithEventsAndExpectationsDoesNotAllocate) {
       "  - {at: 4, param: {task: a, name: offset, value: 3}}\n"
       "  - {at: 6, swap: {task: a, plugin: relay, params: {mass: 1, gain: 2}}}\n"
       "expect:\n  - {metric: 'abs(y.value) + norm(ref.p_WB) + yaw(ref.q_WB)', stat: max, below: 1e9}\n"
-      "metrics:\n  - {metric: 'sqrt(x.value * x.value)', stat: rms}\n");
+      "metrics:\n  - {metric: 'sqrt(x.value * x.value)', stat: rms}\n"
+      "  - {metric: 'x.value - 40', stat: settling_time, band: 5, window: [1, 20]}\n");
   PluginLoader loader;
   Executive exec(load_scenario(path), loader);
   exec.start((dir / "log.csv").string());
