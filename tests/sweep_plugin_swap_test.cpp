@@ -52,9 +52,9 @@ TEST(SweepPluginSwap, TableSeparatesTheControllersAndHasTheTimings) {
     EXPECT_FALSE(cell.empty()) << run << ": " << column;
     return cell.empty() ? std::nan("") : std::stod(cell);
   };
-  // Per-task compute time: a column per task, filled in every row (wall-clock, so only > 0).
+  // Per-task compute time (median): a column per task, filled in every row (wall-clock, so only > 0).
   for (const char* task : {"estimator", "controller", "allocator", "plant", "tick"}) {
-    const std::string column = std::string("timing.") + task + ".mean_ns";
+    const std::string column = std::string("timing.") + task + ".p50_ns";
     ASSERT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
     for (const auto& [run, row] : table) EXPECT_GT(value(run, column), 0.0) << run;
   }

@@ -25,5 +25,5 @@ grid:
     values: [cvode, simbody]
 metrics: [rms_position_error, settling_time, push_deflection, push_force_estimated, max_estimate_error,
           push_force_error, force_settling_time,
-          timing.estimator.mean_ns, timing.controller.mean_ns, timing.allocator.mean_ns,
-          timing.plant.mean_ns, timing.tick.mean_ns]
+          timing.estimator.p50_ns, timing.controller.p50_ns, timing.allocator.p50_ns,
+          timing.plant.p50_ns, timing.tick.p50_ns]  # medians: robust to the VM's ms outliers

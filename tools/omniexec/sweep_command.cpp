@@ -15,7 +15,7 @@
 //   list:                          # instead of (or after) grid: explicit runs
 //     - {label: pd, set: {tasks.controller.plugin: pd_geometric}}
 //   metrics: [yaw_rate_rms]        # metric or expectation names of the summaries,
-//                                  # or timing.<task>.<mean_ns|p50_ns|p99_ns|max_ns>
+//                                  # or timing.<task>.<mean_ns|p50_ns|p99_ns|p999_ns|max_ns|count>
 //   jobs: 2                        # parallel runs (default: the core count)
 //
 // Each run is this binary's `run SCENARIO --quiet --out OUT/runs/NNN --set ...`
@@ -182,7 +182,7 @@ void collect(RunSpec& r, int status) {
           }
         }
       }
-      // Per-task compute time: timing.<task>.<mean_ns|p50_ns|p99_ns|max_ns|count>.
+      // Per-task compute time: timing.<task>.<mean_ns|p50_ns|p99_ns|p999_ns|max_ns|count>.
       if (j["timing"] && j["timing"].IsMap()) {
         for (const auto& t : j["timing"]) {
           if (!t.second.IsMap()) continue;
