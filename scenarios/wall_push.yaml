@@ -100,6 +100,30 @@ expect:
     below: 0.01                         # m
 
 metrics:
+  - name: rms_position_error
+    # m: tracking in free flight, from the move to the wall (1 s) to the approach (6 s)
+    metric: norm(state.p_WB - reference.p_WB)
+    stat: rms
+    window: [1.0, 6.0]
+  - name: settling_time
+    # s after the move at 1 s until the position stays within 2 cm (of the 1 m
+    # move), up to the tick before the approach at 6 s (its sample already sees
+    # the new reference)
+    metric: norm(state.p_WB - reference.p_WB)
+    stat: settling_time
+    band: 0.02                          # m
+    window: [1.0, 5.999]
+  - name: push_force_error
+    # N: mean normal force minus the 5 N the push asks for (K_x * 0.265 m), in steady contact
+    metric: contact_normal_force.value - 5.0
+    stat: mean
+    window: [10.0, 20.0]
+  - name: force_settling_time
+    # s after the push starts (8 s) until the normal force stays within 5 % of 5 N
+    metric: contact_normal_force.value - 5.0
+    stat: settling_time
+    band: 0.25                          # N
+    window: [8.0, 20.0]
   - name: mean_alpha_1
     # the paper reports alpha_1 averaging 0.05 rad while pushing
     metric: actuator_state.alpha[0]
@@ -136,7 +160,39 @@ metrics:
     metric: max(max(abs(actuator_state.alpha[0]), abs(actuator_state.alpha[1])), max(abs(actuator_state.alpha[2]), abs(actuator_state.alpha[3])))
     stat: max
 
+derived:
+  yaw: {expr: "yaw(state.q_WB)", unit: rad}
+  yaw_ref: {expr: "yaw(reference.q_WB)", unit: rad}
+  roll: {expr: "roll(state.q_WB)", unit: rad}
+  pitch: {expr: "pitch(state.q_WB)", unit: rad}
+
 plots:                      # OUT/plots/<name>.png after the run (gnuplot)
+  - name: position
+    title: position and reference (W); the tip touches the wall at x = 1.2 m
+    ylabel: m
+    series:
+      - {column: reference.p_WB.x, style: dotted, label: x_ref}
+      - {column: state.p_WB.x, label: x}
+      - {column: reference.p_WB.y, style: dotted, label: y_ref}
+      - {column: state.p_WB.y, label: y}
+      - {column: reference.p_WB.z, style: dotted, label: z_ref}
+      - {column: state.p_WB.z, label: z}
+  - name: attitude
+    title: roll, pitch, yaw (ZYX) and the yaw reference
+    ylabel: rad
+    series:
+      - {column: derived.yaw_ref, style: dotted, label: yaw_ref}
+      - {column: derived.yaw, label: yaw}
+      - {column: derived.roll, label: roll}
+      - {column: derived.pitch, label: pitch}
+  - name: rotor_speeds
+    title: rotor speeds (actual)
+    ylabel: rad/s
+    series:
+      - {column: actuator_state.omega.0, label: omega_1}
+      - {column: actuator_state.omega.1, label: omega_2}
+      - {column: actuator_state.omega.2, label: omega_3}
+      - {column: actuator_state.omega.3, label: omega_4}
   - name: contact_force
     title: contact, normal force and the external force in B, estimated (dotted) and true
     ylabel: N
