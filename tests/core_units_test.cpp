@@ -52,13 +52,22 @@ TEST(Histogram, ExactStatsAndBinnedQuantiles) {
   EXPECT_EQ(h.min(), 100);
   EXPECT_EQ(h.max(), 100000);
   EXPECT_DOUBLE_EQ(h.mean(), 50050.0);
-  // Quantiles are bin upper edges: within one bin (2^(1/8) - 1, < 13 %) above
-  // the exact value, never below it.
+  // Quantiles are bin upper edges: within one bin (1/32 of the octave's
+  // start, at most 3.2 %) above the exact value, never below it.
   for (double q : {0.5, 0.9, 0.99}) {
     const double exact = q * 100000.0;
     EXPECT_GE(h.quantile(q), exact) << q;
-    EXPECT_LE(h.quantile(q), exact * 1.13) << q;
+    EXPECT_LE(h.quantile(q), exact * 1.032) << q;
   }
+  // Every value is counted in exactly one bin.
+  std::int64_t in_bins = 0;
+  for (int b = 0; b < Histogram::kBins; ++b) in_bins += h.bin_count(b);
+  EXPECT_EQ(in_bins, h.count());
+  const int b50 = Histogram::bin_of(50000);  // a 1024 ns wide bin: 10 or 11 of the values
+  int expected = 0;
+  for (int i = 1; i <= 1000; ++i) expected += Histogram::bin_of(i * 100) == b50;
+  EXPECT_EQ(h.bin_count(b50), expected);
+  EXPECT_GE(expected, 10);
   EXPECT_EQ(h.quantile(1.0), 100000);
   h.record(-5);  // clamped to 0
   EXPECT_EQ(h.min(), 0);

@@ -9,18 +9,22 @@ namespace omniexec {
 int Histogram::bin_of(std::int64_t ns) noexcept {
   if (ns < kSubBins) return ns < 0 ? 0 : static_cast<int>(ns);
   const auto u = static_cast<std::uint64_t>(ns);
-  const int octave = 63 - std::countl_zero(u);  // floor(log2), >= 3
+  const int octave = 63 - std::countl_zero(u);  // floor(log2), >= kSubBits
   // The kSubBins bins of octave o cover [2^o, 2^(o+1)) in equal linear steps.
-  const int sub = static_cast<int>((u >> (octave - 3)) & (kSubBins - 1));
-  const int bin = (octave - 2) * kSubBins + sub;
+  const int sub = static_cast<int>((u >> (octave - kSubBits)) & (kSubBins - 1));
+  const int bin = (octave - kSubBits + 1) * kSubBins + sub;
   return bin < kBins ? bin : kBins - 1;
 }
 
 std::int64_t Histogram::bin_upper(int bin) noexcept {
   if (bin < kSubBins) return bin;
-  const int octave = bin / kSubBins + 2;
+  const int octave = bin / kSubBins + kSubBits - 1;
   const int sub = bin % kSubBins;
-  return ((static_cast<std::int64_t>(kSubBins + sub + 1)) << (octave - 3)) - 1;
+  return ((static_cast<std::int64_t>(kSubBins + sub + 1)) << (octave - kSubBits)) - 1;
+}
+
+std::int64_t Histogram::bin_count(int bin) const noexcept {
+  return bin >= 0 && bin < kBins ? bins_[static_cast<std::size_t>(bin)] : 0;
 }
 
 void Histogram::record(std::int64_t ns) noexcept {

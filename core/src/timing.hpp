@@ -16,17 +16,18 @@ inline std::int64_t monotonic_ns() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
-/// Histogram of non-negative durations [ns]. Values below 16 ns have a bin
-/// each; above, every power of two [2^o, 2^(o+1)) is split into 8 equal
-/// linear bins (width 6.25 to 12.5 % of the value, about 9 % on average), up
+/// Histogram of non-negative durations [ns]. Values below 32 ns have a bin
+/// each; above, every power of two [2^o, 2^(o+1)) is split into 32 equal
+/// linear bins (width 1.6 to 3.1 % of the value, about 2.2 % on average), up
 /// to 2^43 ns (about 2.4 h); larger values land in the last bin. Count, sum,
 /// min and max are exact; quantiles are bin upper edges (never below the
 /// exact value, at most one bin width above it).
 class Histogram {
  public:
-  static constexpr int kSubBins = 8;
-  static constexpr int kOctaves = 40;
-  static constexpr int kBins = kSubBins * (kOctaves + 1);
+  static constexpr int kSubBits = 5;
+  static constexpr int kSubBins = 1 << kSubBits;
+  static constexpr int kTopOctave = 43;
+  static constexpr int kBins = kSubBins * (kTopOctave - kSubBits + 2);
 
   void record(std::int64_t ns) noexcept;
   void reset() noexcept;
@@ -40,6 +41,9 @@ class Histogram {
 
   /// Number of recorded values v with lo <= v < hi, to bin resolution.
   std::int64_t count_between(std::int64_t lo, std::int64_t hi) const noexcept;
+
+  /// Number of recorded values in bin `bin` (0 outside [0, kBins)).
+  std::int64_t bin_count(int bin) const noexcept;
 
   static int bin_of(std::int64_t ns) noexcept;
   static std::int64_t bin_upper(int bin) noexcept;

@@ -66,9 +66,8 @@ bool write_timing_plot(const RunSummary& r, const fs::path& out, std::string& er
     data << "# " << t.name << "\n";
     const int first = Histogram::bin_of(h.min()), last = Histogram::bin_of(h.max());
     for (int b = first; b <= last; ++b) {
-      const std::int64_t lo = b == 0 ? 0 : Histogram::bin_upper(b - 1);
       const std::int64_t hi = Histogram::bin_upper(b);
-      const std::int64_t n = h.count_between(lo, hi);
+      const std::int64_t n = h.bin_count(b);
       // x: the bin's upper edge in us; y: the fraction of calls in the bin.
       data << num(static_cast<double>(std::max<std::int64_t>(hi, 1)) / 1000.0) << " "
            << num(static_cast<double>(n) / static_cast<double>(h.count())) << "\n";
