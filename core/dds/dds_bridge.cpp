@@ -2,6 +2,7 @@
 #include "dds_bridge.hpp"
 
 #include <dds/dds.h>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -29,6 +30,16 @@ static_assert(kLayoutMatches<omniexec_dds_Wrench, Wrench>);
 static_assert(kLayoutMatches<omniexec_dds_ActuatorCommand, ActuatorCommand>);
 static_assert(kLayoutMatches<omniexec_dds_ActuatorState, ActuatorState>);
 static_assert(sizeof(omniexec_dds_Timing) == 5 * sizeof(double));
+static_assert(kLayoutMatches<omniexec_dds_ServoLag, ServoLag>);
+// Sticks and HapticFeedback: header, the signal verbatim, then seq and
+// stamp_ns (filled by the writer thread).
+template <class Sample, class Signal>
+constexpr bool kStampedLayoutMatches = sizeof(Sample) == 4 * sizeof(double) + sizeof(Signal) &&
+                                       offsetof(Sample, t) == sizeof(double) &&
+                                       offsetof(Sample, seq) == 2 * sizeof(double) + sizeof(Signal) &&
+                                       offsetof(Sample, stamp_ns) == 3 * sizeof(double) + sizeof(Signal);
+static_assert(kStampedLayoutMatches<omniexec_dds_Sticks, Sticks>);
+static_assert(kStampedLayoutMatches<omniexec_dds_HapticFeedback, HapticFeedback>);
 static_assert(omniexec_dds_kMaxActuators == kMaxActuators);
 
 constexpr std::size_t kRingRows = 4096;  // per topic: 4 s at 1 kHz
@@ -40,8 +51,20 @@ const dds_topic_descriptor_t* descriptor_for(SignalType type) {
     case SignalType::Wrench: return &omniexec_dds_Wrench_desc;
     case SignalType::ActuatorCommand: return &omniexec_dds_ActuatorCommand_desc;
     case SignalType::ActuatorState: return &omniexec_dds_ActuatorState_desc;
+    case SignalType::Sticks: return &omniexec_dds_Sticks_desc;
+    case SignalType::HapticFeedback: return &omniexec_dds_HapticFeedback_desc;
+    case SignalType::ServoLag: return &omniexec_dds_ServoLag_desc;
     default: return nullptr;
   }
+}
+
+// Types whose samples end in seq and stamp_ns (see kStampedLayoutMatches).
+bool stamped(SignalType type) { return type == SignalType::Sticks || type == SignalType::HapticFeedback; }
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 bool readable(const std::string& p) {
@@ -64,6 +87,8 @@ struct DdsBridge::Impl {
     const double* source = nullptr;  // bus slot; nullptr for timing
     std::size_t n = 0;               // doubles in the signal
     std::int64_t divisor = 1;
+    bool stamped = false;            // sample ends in seq, stamp_ns (sticks, haptic_feedback)
+    std::uint64_t seq = 0;           // writer thread's last seq
     dds_entity_t topic = 0;
     dds_entity_t writer = 0;
     std::unique_ptr<RowRing> ring;   // rows: tick, t, data...
@@ -92,6 +117,12 @@ struct DdsBridge::Impl {
       const std::int64_t tick = static_cast<std::int64_t>(tp.row[0]);
       std::memcpy(bytes, &tick, sizeof tick);
       std::memcpy(bytes + sizeof(double), tp.row.data() + 1, (tp.row.size() - 1) * sizeof(double));
+      if (tp.stamped) {
+        const std::uint64_t seq = ++tp.seq;
+        const std::int64_t stamp = realtime_ns();
+        std::memcpy(bytes + tp.row.size() * sizeof(double), &seq, sizeof seq);
+        std::memcpy(bytes + (tp.row.size() + 1) * sizeof(double), &stamp, sizeof stamp);
+      }
       if (dds_write(tp.writer, bytes) < 0) tp.errors.fetch_add(1, std::memory_order_relaxed);
       else tp.written.fetch_add(1, std::memory_order_relaxed);
       ++n;
@@ -167,14 +198,16 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
       if (descriptor_for(type) == nullptr) {
         fail(tc.where, tc.key + ".signal",
              "signal '" + tc.signal + "' is of type " + signal_type_info(type).name +
-                 ", which has no DDS type yet (state, reference, wrench, actuator_command, actuator_state)");
+                 ", which has no DDS type yet (state, reference, wrench, actuator_command, actuator_state, "
+                 "sticks, haptic_feedback, servo_lag)");
       }
       tp->source = exec.signal_data(tc.signal);
       tp->n = signal_type_info(type).doubles;
+      tp->stamped = stamped(type);
     }
     tp->ring = std::make_unique<RowRing>(2 + tp->n, kRingRows);
     tp->row.resize(2 + tp->n);
-    tp->sample.resize(((2 + tp->n) * sizeof(double) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
+    tp->sample.resize(((4 + tp->n) * sizeof(double) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
     m.topics.push_back(std::move(tp));
   }
 

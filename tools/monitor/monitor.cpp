@@ -38,6 +38,10 @@ const std::map<std::string, TypeEntry>& types() {
        {&omniexec_dds_ActuatorCommand_desc, SignalType::ActuatorCommand, sizeof(omniexec_dds_ActuatorCommand)}},
       {"omniexec::dds::ActuatorState",
        {&omniexec_dds_ActuatorState_desc, SignalType::ActuatorState, sizeof(omniexec_dds_ActuatorState)}},
+      {"omniexec::dds::Sticks", {&omniexec_dds_Sticks_desc, SignalType::Sticks, sizeof(omniexec_dds_Sticks)}},
+      {"omniexec::dds::HapticFeedback",
+       {&omniexec_dds_HapticFeedback_desc, SignalType::HapticFeedback, sizeof(omniexec_dds_HapticFeedback)}},
+      {"omniexec::dds::ServoLag", {&omniexec_dds_ServoLag_desc, SignalType::ServoLag, sizeof(omniexec_dds_ServoLag)}},
       {"omniexec::dds::Timing", {&omniexec_dds_Timing_desc, SignalType::kCount, sizeof(omniexec_dds_Timing)}},
       {"omniexec::dds::RunEvent", {&omniexec_dds_RunEvent_desc, SignalType::kCount, sizeof(omniexec_dds_RunEvent)}},
   };
@@ -66,10 +70,15 @@ std::map<std::string, std::string> discover(dds_entity_t pp, double seconds, con
   return found;
 }
 
+const char* event_kind_name(int kind) {
+  static const char* const names[] = {"start", "stop", "joystick_failsafe", "joystick_resume"};
+  return kind >= 0 && kind < 4 ? names[kind] : "unknown";
+}
+
 void print_sample(const TypeEntry& t, const std::string& type_name, const void* s) {
   if (type_name == "omniexec::dds::RunEvent") {
     const auto* e = static_cast<const omniexec_dds_RunEvent*>(s);
-    std::printf("event %s tick %lld t %.6f status %d wall_ns %lld\n", e->kind == 0 ? "start" : "stop",
+    std::printf("event %s tick %lld t %.6f status %d wall_ns %lld\n", event_kind_name(e->kind),
                 static_cast<long long>(e->tick), e->t, e->status, static_cast<long long>(e->wall_ns));
     return;
   }
