@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <type_traits>
 
-namespace omniexec::serial_joystick {
+namespace omniexec::realtime {
 
 template <class T>
 class TripleBuffer {
@@ -56,4 +56,4 @@ class TripleBuffer {
   alignas(64) std::uint8_t front_ = 2;  // consumer's
 };
 
-}  // namespace omniexec::serial_joystick
+}  // namespace omniexec::realtime

@@ -42,7 +42,7 @@
 
 #include "frame_parser.hpp"
 #include "omniexec/plugin.hpp"
-#include "triple_buffer.hpp"
+#include "realtime/triple_buffer.hpp"
 
 namespace omniexec::plugins {
 namespace {
@@ -632,8 +632,8 @@ class SerialJoystick final : public Task {
   Scalar* out_io_errors_ = nullptr;
 
   // Hand-over between the threads.
-  sj::TripleBuffer<StickFrame> frames_;        // I/O thread -> step()
-  sj::TripleBuffer<FeedbackFrame> feedback_;   // step() -> I/O thread
+  realtime::TripleBuffer<StickFrame> frames_;       // I/O thread -> step()
+  realtime::TripleBuffer<FeedbackFrame> feedback_;  // step() -> I/O thread
   alignas(64) std::atomic<std::uint64_t> ok_{0};
   std::atomic<std::uint64_t> malformed_{0};
   std::atomic<std::uint64_t> truncated_{0};
