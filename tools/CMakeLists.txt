@@ -12,6 +12,7 @@ if(TARGET omniexec_dds)
   target_link_libraries(omniexec PRIVATE omniexec_dds)
   target_compile_definitions(omniexec PRIVATE OMNIEXEC_WITH_DDS=1)
   add_subdirectory(monitor)
+  add_subdirectory(joystick)
 endif()
 install(TARGETS omniexec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # omniexec envelope (docs/envelope.md; links omniquad's model), the run report (docs/reports.md), omniexec sweep (docs/sweeps.md).
