@@ -1,0 +1,94 @@
+# The OmniQuad (simulated, CVODE plant) flown in real time from a remote
+# haptic joystick over Cyclone DDS: omniexec-joystick (tools/joystick), a
+# process of its own, here or on another host, publishes the sticks on
+# omniexec/joystick/sticks; the dds_joystick task validates them and feeds
+# rc_admittance (mode 2, rate control), whose feedback torques go back on
+# omniexec/joystick/feedback. Impedance control, omni_static allocation,
+# momentum observer. docs/dds.md walks through it.
+#
+# Failsafe: before the first sample, and whenever no valid sample arrived
+# for failsafe_timeout (or the DDS deadline is missed, or the joystick's
+# liveliness is lost, or the joystick itself says valid = 0), dds_joystick
+# outputs sticks.valid = 0 and rc_admittance holds the pose (zero-velocity
+# reference). Each transition is logged (link_lost, failsafe_reason), counted
+# (summary metrics) and published on omniexec/events (reliable).
+#
+# Run, in two terminals (loopback, domain 0):
+#   omniexec run scenarios/remote_joystick.yaml
+#   omniexec-joystick --params "{profile_ry: step, amplitude: [0, 0, 0, 0.1, 0, 0], start: [0, 0, 0, 2, 0, 0], duration: [0, 0, 0, 5, 0, 0]}"
+# With the real device behind the joystick process (its firmware centres the
+# sticks itself): omniexec-joystick --device /dev/ttyUSB0, and here
+# --set tasks.haptic.params.k_rec=0.
+name: remote_joystick
+description: OmniQuad on CVODE in real time, flown from a remote joystick process over Cyclone DDS, mode 2
+duration: 60.0              # s of flying; stop earlier with Ctrl-C (the log stays complete)
+seed: 1
+rate: 1000                  # Hz
+clock: realtime
+realtime:
+  priority: 80              # SCHED_FIFO for the tick thread (DDS threads stay SCHED_OTHER)
+  overrun: skip
+vehicle: vehicles/omniquad.yaml
+
+initial_state:
+  p_WB: [0, 0, 1.0]         # m: hovering at 1 m (the plant's start_at_hover)
+
+plant:
+  plugin: cvode
+
+tasks:
+  # Listed in name order (see joystick_device.yaml).
+  allocator:
+    plugin: omni_static
+  controller:
+    plugin: impedance
+  estimator:
+    plugin: momentum
+  haptic:
+    plugin: rc_admittance
+    params:
+      mode: mode2
+      v_max: 1.0            # m/s: full throw commands v_max/2 = 0.5 m/s
+      w_max: 1.0            # rad/s
+  joystick:
+    plugin: dds_joystick
+    delayed: [haptic_feedback]   # last tick's torques: closes sticks -> haptic -> joystick
+    params:
+      domain: 0             # the joystick's --domain
+      failsafe_timeout: 0.1 # s: no valid sample for this long: hold
+      deadline: 0.1         # s: requested DDS deadline (omniexec-joystick offers 0.05 by default)
+      liveliness: automatic
+      lease: 0.2            # s: requested liveliness lease (omniexec-joystick offers 0.1 by default)
+
+dds:
+  domain: 0
+  topics:                   # what the executive itself publishes (its view of the sticks included)
+    state: {rate: 50}
+    reference: {rate: 50}
+    sticks: {rate: 50}
+    haptic_feedback: {rate: 50}
+    timing: {rate: 10}
+
+record:
+  rate: 100                 # Hz
+  signals: [state, reference, sticks, haptic_feedback, failsafe, link_lost, failsafe_reason, sample_age,
+            sample_latency, samples_ok, samples_non_finite, samples_out_of_range, samples_out_of_order,
+            samples_stale, deadline_missed, liveliness_lost, writers, failsafe_entries, resumes, feedback_sent]
+
+metrics:
+  - {name: link_lost_fraction, metric: link_lost.value, stat: mean}
+  - {name: haptic_failsafe_fraction, metric: failsafe.value, stat: mean}
+  - {name: failsafe_entries, metric: failsafe_entries.value, stat: final}
+  - {name: resumes, metric: resumes.value, stat: final}
+  - {name: samples_ok, metric: samples_ok.value, stat: final}
+  - {name: samples_non_finite, metric: samples_non_finite.value, stat: final}
+  - {name: samples_out_of_range, metric: samples_out_of_range.value, stat: final}
+  - {name: samples_out_of_order, metric: samples_out_of_order.value, stat: final}
+  - {name: samples_stale, metric: samples_stale.value, stat: final}
+  - {name: deadline_missed, metric: deadline_missed.value, stat: final}
+  - {name: liveliness_lost, metric: liveliness_lost.value, stat: final}
+  - {name: feedback_sent, metric: feedback_sent.value, stat: final}
+  - {name: max_sample_age_live, metric: "sample_age.value * (1 - link_lost.value)", stat: max}
+  - {name: max_sample_latency, metric: sample_latency.value, stat: max}
+  - {name: max_x, metric: state.p_WB.x, stat: max}
+  - {name: deadline_misses, timing: deadline_misses}
