@@ -1,0 +1,422 @@
+// Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
+// The remote joystick end to end, with real processes and real Cyclone DDS:
+//
+// - two processes on loopback: the executive (omniexec run
+//   scenarios/remote_joystick.yaml, real-time clock) and omniexec-joystick
+//   with the simulated operator pushing the right stick forward. The sticks
+//   cross DDS, the vehicle flies forward; SIGKILL of the joystick process
+//   puts the executive in its failsafe (seen on omniexec/events and in the
+//   log columns), a restarted joystick resumes it; SIGTERM ends the joystick
+//   cleanly;
+// - two hosts: the same across a veth pair between two network namespaces,
+//   each process bound by its own Cyclone configuration to its veth end with
+//   the other as its unicast peer. Skipped (GTEST_SKIP) without the
+//   privileges for `ip netns add`.
+//
+// What is asserted is behaviour (counts, transitions, the order of events,
+// the failsafe output, the invariant "valid only with a sample younger than
+// failsafe_timeout"), with generous bounded waits; no wall-clock threshold.
+#include <dds/dds.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds_bridge.hpp"
+#include "omniexec_signals.h"
+#include "support.hpp"
+
+namespace omniexec {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// s, the scenario's failsafe_timeout (and deadline, lease) in these runs: generous,
+// so that a busy shared machine does not trip it by itself.
+constexpr double kFailsafeTimeout = 0.5;
+// The scenario records at 100 Hz; a tick on this shared VM may be late by
+// tens of ms: the failsafe row's sample age may exceed the timeout by that.
+constexpr double kAgeSlack = 0.25;  // s, generous
+const std::string kPush =
+    "{profile_ry: step, amplitude: [0, 0, 0, 0.1, 0, 0], start: [0, 0, 0, 0.5, 0, 0], duration: [0, 0, 0, 0, 0, 0]}";
+
+std::string bin(const std::string& name) { return std::string(OMNIEXEC_BINARY_DIR) + "/bin/" + name; }
+
+// A child process with stdout and stderr in files.
+struct Child {
+  pid_t pid = -1;
+  int status = -1;
+  std::string out, err;
+  Child(const std::vector<std::string>& argv, const std::string& base) : out(base + ".out"), err(base + ".err") {
+    pid = fork();
+    if (pid == 0) {
+      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int in = ::open("/dev/null", O_RDONLY);
+      dup2(o, 1);
+      dup2(e, 2);
+      dup2(in, 0);
+      std::vector<std::string> a = argv;
+      std::vector<char*> v;
+      for (auto& s : a) v.push_back(s.data());
+      v.push_back(nullptr);
+      execv(v[0], v.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid > 0 && status < 0) {
+      ::kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+    }
+  }
+  // Waits at most `seconds`; true when it exited (status set).
+  bool wait(double seconds) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end) {
+      if (waitpid(pid, &status, WNOHANG) == pid) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  void signal(int sig) const { ::kill(pid, sig); }
+  int exit_code() const { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+  std::string output() const { return test::read_file(out) + test::read_file(err); }
+};
+
+struct Events {
+  dds_entity_t pp = 0, reader = 0;
+  std::vector<omniexec_dds_RunEvent> seen;
+  explicit Events(int domain) {
+    pp = dds_create_participant(domain, nullptr, nullptr);
+    EXPECT_GT(pp, 0);
+    const dds_entity_t t = dds_create_topic(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    reader = dds_create_reader(pp, t, q, nullptr);
+    dds_delete_qos(q);
+  }
+  ~Events() { dds_delete(pp); }
+  // The joystick events only (the bridge's start/stop share the topic).
+  std::vector<omniexec_dds_RunEvent> joystick() {
+    omniexec_dds_RunEvent buf[8];
+    void* ptrs[8];
+    dds_sample_info_t info[8];
+    for (int i = 0; i < 8; ++i) ptrs[i] = &buf[i];
+    for (dds_return_t n; (n = dds_take(reader, ptrs, info, 8, 8)) > 0;) {
+      for (int i = 0; i < n; ++i)
+        if (info[i].valid_data) seen.push_back(buf[i]);
+    }
+    std::vector<omniexec_dds_RunEvent> out;
+    for (const auto& e : seen)
+      if (e.kind == omniexec_dds_kEventJoystickFailsafe || e.kind == omniexec_dds_kEventJoystickResume)
+        out.push_back(e);
+    return out;
+  }
+  // Waits (bounded) until the joystick events number `n`.
+  bool wait_count(std::size_t n, double seconds) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end) {
+      if (joystick().size() >= n) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+};
+
+// log.csv as columns by name (the header's "name [unit]" without the unit).
+struct Log {
+  std::map<std::string, std::vector<double>> col;
+  std::size_t rows = 0;
+  explicit Log(const std::string& text) {
+    const auto ls = test::lines(text);
+    if (ls.empty()) return;
+    std::vector<std::string> names;
+    std::stringstream h(ls[0]);
+    for (std::string c; std::getline(h, c, ',');) names.push_back(c.substr(0, c.find(" [")));
+    for (std::size_t r = 1; r < ls.size(); ++r) {
+      std::stringstream s(ls[r]);
+      std::size_t i = 0;
+      for (std::string c; std::getline(s, c, ',') && i < names.size(); ++i) col[names[i]].push_back(std::stod(c));
+    }
+    rows = ls.size() - 1;
+  }
+  const std::vector<double>& operator[](const std::string& name) const {
+    static const std::vector<double> none;
+    auto it = col.find(name);
+    EXPECT_NE(it, col.end()) << "no log column " << name;
+    return it == col.end() ? none : it->second;
+  }
+};
+
+std::optional<double> summary_metric(const std::string& json, const std::string& name) {
+  const auto at = json.find("\"name\": \"" + name + "\"");
+  if (at == std::string::npos) return std::nullopt;
+  const auto m = json.find("\"measured\": ", at);
+  if (m == std::string::npos) return std::nullopt;
+  return std::stod(json.substr(m + 12));
+}
+
+std::vector<std::string> executive_args(const std::string& out, int domain, double duration,
+                                        const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> a = {bin("omniexec"), "run", test::source_path("scenarios/remote_joystick.yaml"),
+                                "--out", out, "--no-plots",
+                                "--set", "duration=" + std::to_string(duration),
+                                "--set", "dds.domain=" + std::to_string(domain),
+                                "--set", "tasks.joystick.params.domain=" + std::to_string(domain),
+                                "--set", "tasks.joystick.params.failsafe_timeout=" + std::to_string(kFailsafeTimeout),
+                                "--set", "tasks.joystick.params.deadline=0.5",
+                                "--set", "tasks.joystick.params.lease=0.5",
+                                "--set", "realtime.lock_memory=false"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+std::vector<std::string> joystick_args(int domain, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> a = {bin("omniexec-joystick"), "--domain", std::to_string(domain), "--params", kPush,
+                                "--deadline", "0.1", "--lease", "0.25", "--wait-for-reader", "30"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// What every run's log must show, whatever the timing: valid only with a
+// young sample, the failsafe output centred, and the hold (zero-velocity
+// reference) whenever the sticks are invalid after the first sample.
+void expect_failsafe_invariants(const Log& log) {
+  const auto& lost = log["link_lost.value"];
+  const auto& age = log["sample_age.value"];
+  const auto& valid = log["sticks.valid"];
+  const auto& ry = log["sticks.right.y"];
+  const auto& vx = log["reference.v_WB_W.x"];
+  const auto& vy = log["reference.v_WB_W.y"];
+  const auto& vz = log["reference.v_WB_W.z"];
+  const auto& haptic_fs = log["failsafe.value"];
+  for (std::size_t i = 0; i < log.rows; ++i) {
+    if (lost[i] == 0.0) {
+      ASSERT_LE(age[i], kFailsafeTimeout) << "row " << i << ": valid sticks from a sample older than the timeout";
+      ASSERT_EQ(valid[i], 1.0) << "row " << i;
+    } else {
+      ASSERT_EQ(valid[i], 0.0) << "row " << i;
+      ASSERT_EQ(ry[i], 0.0) << "row " << i;
+      // sticks -> rc_admittance within the tick: it holds in the same row.
+      ASSERT_EQ(haptic_fs[i], 1.0) << "row " << i;
+      ASSERT_EQ(vx[i], 0.0) << "row " << i;
+      ASSERT_EQ(vy[i], 0.0) << "row " << i;
+      ASSERT_EQ(vz[i], 0.0) << "row " << i;
+    }
+  }
+}
+
+TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
+  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  const int dom = 61;
+  Events events(dom);
+  const auto dir = test::temp_dir("remote_joystick_kill");
+  const std::string out = (dir / "out").string();
+  Child exec(executive_args(out, dom, 22.0), (dir / "exec").string());
+  std::optional<Child> js;
+  js.emplace(joystick_args(dom), (dir / "js1").string());
+
+  // 1. The first sample: the executive leaves its initial failsafe.
+  ASSERT_TRUE(events.wait_count(1, 30)) << exec.output() << js->output();
+  EXPECT_EQ(events.joystick()[0].kind, omniexec_dds_kEventJoystickResume);
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // flying forward
+
+  // 2. SIGKILL: no goodbye; deadline, timeout or the lease notices. (A busy
+  // machine may have caused a failsafe and resume before: count from here.)
+  std::size_t before = events.joystick().size();
+  if (before % 2 == 0) {  // in failsafe just now: wait for its resume
+    ASSERT_TRUE(events.wait_count(before + 1, 10));
+    ++before;
+  }
+  js->signal(SIGKILL);
+  ASSERT_TRUE(js->wait(10));
+  EXPECT_EQ(js->exit_code(), 128 + SIGKILL);
+  ASSERT_TRUE(events.wait_count(before + 1, 10)) << "no failsafe event after SIGKILL\n" << exec.output();
+  const auto fs = events.joystick()[before];
+  EXPECT_EQ(fs.kind, omniexec_dds_kEventJoystickFailsafe);
+  EXPECT_NE(fs.status, 0);
+  EXPECT_EQ(fs.status & omniexec_dds_kFailsafeNoSample, 0);
+  EXPECT_EQ(fs.status & ~(omniexec_dds_kFailsafeTimeout | omniexec_dds_kFailsafeDeadline |
+                          omniexec_dds_kFailsafeLiveliness),
+            0)
+      << "reason bits " << fs.status;
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+
+  // 3. A new joystick process (a new writer, seq from 1 again): resume.
+  js.emplace(joystick_args(dom), (dir / "js2").string());
+  ASSERT_TRUE(events.wait_count(before + 2, 30)) << "no resume after the restart\n" << exec.output() << js->output();
+  const auto back_ev = events.joystick()[before + 1];
+  EXPECT_EQ(back_ev.kind, omniexec_dds_kEventJoystickResume);
+
+  // 4. The run ends by its duration; then SIGTERM ends the joystick cleanly.
+  ASSERT_TRUE(exec.wait(90)) << "the executive did not finish";
+  EXPECT_EQ(exec.exit_code(), 0) << exec.output();
+  js->signal(SIGTERM);
+  ASSERT_TRUE(js->wait(10));
+  EXPECT_EQ(js->exit_code(), 0) << js->output();
+  EXPECT_NE(js->output().find("(SIGTERM)"), std::string::npos) << js->output();
+  EXPECT_NE(js->output().find("sticks samples written (0 errors)"), std::string::npos) << js->output();
+
+  // Events alternate resume, failsafe, resume, ...
+  const auto ev = events.joystick();
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    EXPECT_EQ(ev[i].kind, i % 2 == 0 ? omniexec_dds_kEventJoystickResume : omniexec_dds_kEventJoystickFailsafe)
+        << "event " << i;
+    if (i > 0) {
+      EXPECT_GT(ev[i].tick, ev[i - 1].tick);
+    }
+  }
+  std::size_t failsafes = 0, resumes = 0;
+  for (const auto& e : ev) (e.kind == omniexec_dds_kEventJoystickResume ? resumes : failsafes) += 1;
+
+  // The summary counts the same transitions.
+  const std::string summary = test::read_file(std::filesystem::path(out) / "summary.json");
+  EXPECT_EQ(summary_metric(summary, "failsafe_entries"), static_cast<double>(failsafes)) << summary;
+  EXPECT_EQ(summary_metric(summary, "resumes"), static_cast<double>(resumes)) << summary;
+  EXPECT_GE(resumes, 2u);
+  EXPECT_GE(failsafes, 1u);
+  EXPECT_EQ(summary_metric(summary, "samples_non_finite"), 0.0);
+  EXPECT_EQ(summary_metric(summary, "samples_out_of_range"), 0.0);
+  EXPECT_GT(summary_metric(summary, "samples_ok").value_or(0), 500.0);
+
+  const Log log(test::read_file(std::filesystem::path(out) / "log.csv"));
+  ASSERT_GT(log.rows, 1000u);
+  expect_failsafe_invariants(log);
+  const auto& lost = log["link_lost.value"];
+  const auto& reason = log["failsafe_reason.value"];
+  const auto& age = log["sample_age.value"];
+  const auto& x = log["state.p_WB.x"];
+  const auto& vx_ref = log["reference.v_WB_W.x"];
+  const auto& ry = log["sticks.right.y"];
+  const auto& t = log["t"];
+  // The rows of the first resume, of the kill's failsafe and of the resume
+  // after the restart (the events' times; the log holds every 10th tick).
+  auto row_at = [&](double te) {
+    std::size_t i = 0;
+    while (i < log.rows && t[i] < te - 1e-9) ++i;
+    return i;
+  };
+  const std::size_t first_live = row_at(ev[0].t);
+  const std::size_t kill_row = row_at(fs.t);
+  ASSERT_LT(kill_row, log.rows);
+  ASSERT_EQ(lost[kill_row], 1.0) << "row " << kill_row << " t " << t[kill_row];
+  ASSERT_GT(kill_row, 0u);
+  EXPECT_EQ(lost[kill_row - 1], 0.0) << "the row before the failsafe is live";
+  // Logged with its reason, within the timeout of the last sample (plus the
+  // slack of a 100 Hz log on a busy machine).
+  EXPECT_NE(reason[kill_row], 0.0);
+  EXPECT_EQ(static_cast<int>(reason[kill_row]) & omniexec_dds_kFailsafeNoSample, 0);
+  EXPECT_LE(age[kill_row], kFailsafeTimeout + kAgeSlack) << "row " << kill_row;
+  // The vehicle moved as commanded: stick forward (right.y > 0) -> +x
+  // velocity reference -> x grows (about 0.2 m/s for 4 s).
+  double max_ry = 0, max_vx = 0;
+  for (std::size_t i = first_live; i < kill_row; ++i) {
+    max_ry = std::max(max_ry, ry[i]);
+    max_vx = std::max(max_vx, vx_ref[i]);
+  }
+  EXPECT_GT(max_ry, 0.1);
+  EXPECT_GT(max_vx, 0.1);
+  EXPECT_GT(x[kill_row] - x[first_live], 0.3) << "x from " << x[first_live] << " to " << x[kill_row];
+  // Holding after the kill: the position reference stays where it was.
+  const auto& px_ref = log["reference.p_WB.x"];
+  const std::size_t back = row_at(back_ev.t);
+  ASSERT_LT(back, log.rows) << "no live stretch after the restart";
+  EXPECT_EQ(lost[back], 0.0);
+  for (std::size_t i = kill_row; i < back; ++i) EXPECT_EQ(px_ref[i], px_ref[kill_row]) << "row " << i;
+  // ... and the second joystick flies it on.
+  EXPECT_GT(x.back(), x[back] + 0.1);
+}
+
+// --- two hosts: network namespaces ---
+
+bool run(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()) == 0; }
+
+struct Netns {
+  std::string a, b, va, vb;
+  bool ok = false;
+  Netns() {
+    const std::string id = std::to_string(::getpid() % 100000);
+    a = "omxjs_a" + id;
+    b = "omxjs_b" + id;
+    va = "omxa" + id;  // interface names: at most 15 characters
+    vb = "omxb" + id;
+    if (!run("ip netns add " + a)) return;
+    ok = run("ip netns add " + b) && run("ip link add " + va + " type veth peer name " + vb) &&
+         run("ip link set " + va + " netns " + a) && run("ip link set " + vb + " netns " + b) &&
+         run("ip -n " + a + " addr add 10.211.0.1/24 dev " + va) &&
+         run("ip -n " + b + " addr add 10.211.0.2/24 dev " + vb) && run("ip -n " + a + " link set lo up") &&
+         run("ip -n " + b + " link set lo up") && run("ip -n " + a + " link set " + va + " up") &&
+         run("ip -n " + b + " link set " + vb + " up");
+  }
+  ~Netns() {
+    run("ip netns del " + a);
+    run("ip netns del " + b);
+  }
+};
+
+std::string cyclone_xml(const std::string& iface, const std::string& peer) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><General><Interfaces>"
+         "<NetworkInterface name=\"" + iface + "\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
+         "<Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer address=\"" + peer +
+         "\"/></Peers></Discovery></Domain></CycloneDDS>\n";
+}
+
+TEST(RemoteJoystick, TwoHostsOverAVethPairBetweenNetworkNamespaces) {
+  Netns ns;
+  if (!run("ip netns list")) GTEST_SKIP() << "no `ip` command: cannot build the two-host set-up";
+  if (ns.a.empty() || !run("ip netns list | grep -q " + ns.a)) {
+    GTEST_SKIP() << "`ip netns add` refused (needs root or CAP_SYS_ADMIN + CAP_NET_ADMIN): two-host test skipped";
+  }
+  ASSERT_TRUE(ns.ok) << "network namespaces created, but the veth pair could not be set up";
+  const auto dir = test::temp_dir("remote_joystick_netns");
+  // Joystick host A (10.211.0.1) and executive host B (10.211.0.2): each
+  // binds to its veth end and has the other as its only peer.
+  const std::string xa = test::write_file(dir / "host_a.xml", cyclone_xml(ns.va, "10.211.0.2"));
+  const std::string xb = test::write_file(dir / "host_b.xml", cyclone_xml(ns.vb, "10.211.0.1"));
+  const int dom = 63;
+  const std::string out = (dir / "out").string();
+  std::vector<std::string> ea = {"/usr/sbin/ip", "netns", "exec", ns.b};
+  for (const auto& s : executive_args(out, dom, 10.0,
+                                      {"--set", "dds.config=" + xb, "--set", "tasks.joystick.params.config=" + xb}))
+    ea.push_back(s);
+  std::vector<std::string> ja = {"/usr/sbin/ip", "netns", "exec", ns.a};
+  for (const auto& s : joystick_args(dom, {"--config", xa, "--duration", "20"})) ja.push_back(s);
+  Child exec(ea, (dir / "exec").string());
+  Child js(ja, (dir / "js").string());
+  ASSERT_TRUE(exec.wait(90)) << "the executive did not finish";
+  EXPECT_EQ(exec.exit_code(), 0) << exec.output();
+  js.signal(SIGTERM);
+  ASSERT_TRUE(js.wait(10));
+  EXPECT_EQ(js.exit_code(), 0) << js.output();
+  // It really went over the veth, both ways: the executive took the
+  // joystick's samples, the joystick the executive's feedback.
+  const std::string jo = js.output();
+  const auto at = jo.find("feedback: ");
+  ASSERT_NE(at, std::string::npos) << jo;
+  EXPECT_GT(std::stol(jo.substr(at + 10)), 100L) << jo;
+  const std::string summary = test::read_file(std::filesystem::path(out) / "summary.json");
+  EXPECT_GE(summary_metric(summary, "resumes").value_or(0), 1.0) << summary << exec.output() << js.output();
+  EXPECT_GT(summary_metric(summary, "samples_ok").value_or(0), 300.0) << summary;
+  EXPECT_GT(summary_metric(summary, "feedback_sent").value_or(0), 300.0) << summary;
+  const Log log(test::read_file(std::filesystem::path(out) / "log.csv"));
+  ASSERT_GT(log.rows, 500u);
+  expect_failsafe_invariants(log);
+  const auto& x = log["state.p_WB.x"];
+  EXPECT_GT(x.back() - x.front(), 0.3) << "the vehicle did not fly forward";
+}
+
+}  // namespace
+}  // namespace omniexec
