@@ -50,7 +50,8 @@ add_subdirectory(out_of_tree)
 if(TARGET omniexec_dds)
   omniexec_core_test(dds_test SOURCES dds_test.cpp LABELS "dds")
   target_link_libraries(dds_test PRIVATE omniexec_dds omniexec_dds_types CycloneDDS::ddsc omniexec_alloc_counter)
-  add_dependencies(dds_test omniexec-monitor omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
+  add_dependencies(dds_test omniexec-monitor omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static
+    omniexec_plugin_finger omniexec_plugin_rc_admittance omniexec_plugin_servo_lag)
   # The remote joystick: the executive and omniexec-joystick as two processes
   # (loopback; and two network namespaces where `ip netns add` is permitted).
   omniexec_core_test(remote_joystick_test SOURCES remote_joystick_test.cpp LABELS "dds;realtime" TIMEOUT 600)

@@ -179,6 +179,65 @@ TEST(DdsBridge, ReaderReceivesEveryTopicFromAnotherProcess) {
   dds_delete(pp);
 }
 
+TEST(DdsBridge, PublishesSticksHapticFeedbackAndServoLag) {
+  // The haptic loop of single_axis (simulated operator, rc_admittance) with
+  // the servo_lag monitor added: sticks and haptic_feedback carry seq and a
+  // source stamp, servo_lag the monitor's estimate.
+  use_loopback();
+  const int dom = kDomain + 4;
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Reader<omniexec_dds_Sticks> sticks(pp, &omniexec_dds_Sticks_desc, "omniexec/sticks", false);
+  Reader<omniexec_dds_HapticFeedback> fb(pp, &omniexec_dds_HapticFeedback_desc, "omniexec/haptic_feedback", false);
+  Reader<omniexec_dds_ServoLag> lag(pp, &omniexec_dds_ServoLag_desc, "omniexec/servo_lag", false);
+  Reader<omniexec_dds_RunEvent> events(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", true);  // matched too
+  timespec before{};
+  clock_gettime(CLOCK_REALTIME, &before);
+  const auto out = test::temp_dir("dds_haptic");
+  const auto r = test::run_cli({"run", test::source_path("scenarios/single_axis.yaml"), "--out", out.string(), "-q",
+                                "--no-plots", "--set", "duration=3", "--set", "expect=[]", "--set", "tables=[]", "--set",
+                                "tasks.servo_monitor={plugin: servo_lag}", "--set",
+                                "dds.domain=" + std::to_string(dom), "--set", "dds.wait_for_readers=1", "--set",
+                                "dds.topics={sticks: {rate: 100}, haptic_feedback: {rate: 100}, "
+                                "servo_lag: {rate: 50}}"},
+                               "dds");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err.find("warning: dds"), std::string::npos) << r.err;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto s = sticks.take_all();
+  const auto f = fb.take_all();
+  const auto l = lag.take_all();
+  std::printf("received: sticks %zu/301, haptic_feedback %zu/301, servo_lag %zu/151\n", s.size(), f.size(), l.size());
+  ASSERT_GT(s.size(), 301u / 2);
+  ASSERT_GT(f.size(), 301u / 2);
+  ASSERT_GT(l.size(), 151u / 2);
+  expect_header(s, 10, "sticks");
+  expect_header(f, 10, "haptic_feedback");
+  expect_header(l, 20, "servo_lag");
+  const long long t0 = static_cast<long long>(before.tv_sec) * 1'000'000'000 + before.tv_nsec;
+  // seq: 1, 2, ... per writer (best effort may lose some: strictly increasing,
+  // and seq - 1 = the sample's index = tick / 10 when none before it is lost).
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_EQ(s[i].valid, 1.0);
+    EXPECT_LE(s[i].seq, static_cast<unsigned long long>(s[i].tick / 10 + 1));
+    if (i > 0) {
+      EXPECT_GT(s[i].seq, s[i - 1].seq);
+      EXPECT_GE(s[i].stamp_ns, s[i - 1].stamp_ns);
+    }
+    EXPECT_GE(s[i].stamp_ns, t0);
+    for (double v : s[i].left) EXPECT_TRUE(std::isfinite(v));
+  }
+  EXPECT_EQ(s.front().seq, static_cast<unsigned long long>(s.front().tick / 10 + 1));
+  // The operator pushes the right stick (ry) forward from t = 0: it moves.
+  EXPECT_GT(s.back().right[1], 0.05);
+  for (std::size_t i = 1; i < f.size(); ++i) EXPECT_GT(f[i].seq, f[i - 1].seq);
+  for (const auto& x : f) {
+    for (double v : x.tau) EXPECT_LE(std::abs(v), 0.441 + 1e-12);
+  }
+  for (const auto& x : l) EXPECT_TRUE(x.count == 0.0 || x.count == 4.0) << x.count;
+  dds_delete(pp);
+}
+
 TEST(DdsBridge, PublishingDoesNotChangeTheLog) {
   use_loopback();
   const auto off = test::temp_dir("dds_log_off");

@@ -132,7 +132,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "print only errors");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the help or the error naming the option
+    return rc == 0 ? 0 : 2;      // bad input: 2, as omniexec
+  }
 
   if (!o.device.empty()) {
     o.source = "serial_joystick";
