@@ -20,11 +20,13 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <pty.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -48,6 +50,10 @@ constexpr double kFailsafeTimeout = 0.5;
 constexpr double kAgeSlack = 0.25;  // s, generous
 const std::string kPush =
     "{profile_ry: step, amplitude: [0, 0, 0, 0.1, 0, 0], start: [0, 0, 0, 0.5, 0, 0], duration: [0, 0, 0, 0, 0, 0]}";
+
+constexpr int kPoisonEach = 5;             // NaN samples, and as many beyond the stick limit
+constexpr double kPoison = 0.123456789;     // right.y of the NaN samples
+constexpr double kPoisonOutOfRange = 1.6;   // rad, right.y beyond the 1.534 rad stick limit
 
 std::string bin(const std::string& name) { return std::string(OMNIEXEC_BINARY_DIR) + "/bin/" + name; }
 
@@ -260,7 +266,44 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
   const auto back_ev = events.joystick()[before + 1];
   EXPECT_EQ(back_ev.kind, omniexec_dds_kEventJoystickResume);
 
-  // 4. The run ends by its duration; then SIGTERM ends the joystick cleanly.
+  // 4. Malformed samples from another writer straight on the C API, while
+  // the joystick flies: rejected and counted, they never reach the sticks.
+  {
+    const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+    const dds_entity_t tp =
+        dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_deadline(q, DDS_MSECS(500));
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(500));
+    const dds_entity_t wr = dds_create_writer(pp, tp, q, nullptr);
+    dds_delete_qos(q);
+    ASSERT_GT(wr, 0);
+    const auto end = Clock::now() + std::chrono::seconds(10);
+    dds_publication_matched_status_t m{};
+    while (Clock::now() < end && (dds_get_publication_matched_status(wr, &m) != DDS_RETCODE_OK || m.current_count == 0))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_GT(m.current_count, 0u) << "the executive's sticks reader did not match the test writer";
+    for (int i = 0; i < kPoisonEach; ++i) {
+      omniexec_dds_Sticks x{};
+      x.valid = 1.0;
+      x.seq = 1000000 + 2 * i;  // far ahead: only the values are wrong
+      x.right[1] = kPoison;     // a marker that must never show in the log
+      x.left[0] = std::numeric_limits<double>::quiet_NaN();
+      ASSERT_EQ(dds_write(wr, &x), DDS_RETCODE_OK);
+      omniexec_dds_Sticks y{};
+      y.valid = 1.0;
+      y.seq = 1000000 + 2 * i + 1;
+      y.right[1] = kPoisonOutOfRange;  // beyond stick_limit (1.534 rad)
+      ASSERT_EQ(dds_write(wr, &y), DDS_RETCODE_OK);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_EQ(dds_wait_for_acks(wr, DDS_SECS(5)), DDS_RETCODE_OK);  // all delivered
+    dds_delete(pp);
+  }
+
+  // 5. The run ends by its duration; then SIGTERM ends the joystick cleanly.
   ASSERT_TRUE(exec.wait(90)) << "the executive did not finish";
   EXPECT_EQ(exec.exit_code(), 0) << exec.output();
   js->signal(SIGTERM);
@@ -287,13 +330,17 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
   EXPECT_EQ(summary_metric(summary, "resumes"), static_cast<double>(resumes)) << summary;
   EXPECT_GE(resumes, 2u);
   EXPECT_GE(failsafes, 1u);
-  EXPECT_EQ(summary_metric(summary, "samples_non_finite"), 0.0);
-  EXPECT_EQ(summary_metric(summary, "samples_out_of_range"), 0.0);
+  EXPECT_EQ(summary_metric(summary, "samples_non_finite"), static_cast<double>(kPoisonEach));
+  EXPECT_EQ(summary_metric(summary, "samples_out_of_range"), static_cast<double>(kPoisonEach));
   EXPECT_GT(summary_metric(summary, "samples_ok").value_or(0), 500.0);
 
   const Log log(test::read_file(std::filesystem::path(out) / "log.csv"));
   ASSERT_GT(log.rows, 1000u);
   expect_failsafe_invariants(log);
+  for (double v : log["sticks.right.y"]) {
+    ASSERT_NE(v, kPoison);
+    ASSERT_NE(v, kPoisonOutOfRange);
+  }
   const auto& lost = log["link_lost.value"];
   const auto& reason = log["failsafe_reason.value"];
   const auto& age = log["sample_age.value"];
@@ -337,6 +384,112 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
   for (std::size_t i = kill_row; i < back; ++i) EXPECT_EQ(px_ref[i], px_ref[kill_row]) << "row " << i;
   // ... and the second joystick flies it on.
   EXPECT_GT(x.back(), x[back] + 0.1);
+}
+
+TEST(RemoteJoystick, ToolHelpAndBadInput) {
+  const auto dir = test::temp_dir("remote_joystick_cli");
+  {
+    Child c({bin("omniexec-joystick"), "--help"}, (dir / "help").string());
+    ASSERT_TRUE(c.wait(30));
+    EXPECT_EQ(c.exit_code(), 0);
+    for (const char* opt : {"--source", "--device", "--params", "--params-file", "--rate", "--domain", "--config",
+                            "--deadline", "--liveliness", "--lease", "--feedback-timeout", "--torque-limit"})
+      EXPECT_NE(c.output().find(opt), std::string::npos) << opt;
+  }
+  {
+    Child c({bin("omniexec-joystick"), "--params", "{bogus: 1}", "--duration", "0.1"}, (dir / "bogus").string());
+    ASSERT_TRUE(c.wait(30));
+    EXPECT_EQ(c.exit_code(), 2);
+    EXPECT_NE(c.output().find("plugin finger has no parameter 'bogus'"), std::string::npos) << c.output();
+  }
+  {
+    Child c({bin("omniexec-joystick"), "--liveliness", "sometimes"}, (dir / "live").string());
+    ASSERT_TRUE(c.wait(30));
+    EXPECT_EQ(c.exit_code(), 2);
+    EXPECT_NE(c.output().find("--liveliness"), std::string::npos) << c.output();
+  }
+  {
+    Child c({bin("omniexec-joystick"), "--device", "/nonexistent/tty", "--duration", "0.1"}, (dir / "dev").string());
+    ASSERT_TRUE(c.wait(30));
+    EXPECT_EQ(c.exit_code(), 2);
+    EXPECT_NE(c.output().find("device = '/nonexistent/tty': open failed"), std::string::npos) << c.output();
+  }
+}
+
+// The real-device path: omniexec-joystick --device on a pseudo-terminal
+// whose master plays the Haptic-OmniQuad firmware (frames in, feedback
+// frames out), through the serial_joystick driver's own code.
+TEST(RemoteJoystick, ToolDrivesTheRealDeviceThroughTheSerialDriver) {
+  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  int master = -1, slave = -1;
+  ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
+  const std::string tty = ::ptsname(master);
+  ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+  const int dom = 64;
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  const dds_entity_t st = dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+  dds_qos_t* rq = dds_create_qos();
+  dds_qset_reliability(rq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t rd = dds_create_reader(pp, st, rq, nullptr);
+  dds_delete_qos(rq);
+  const dds_entity_t ft =
+      dds_create_topic(pp, &omniexec_dds_HapticFeedback_desc, "omniexec/joystick/feedback", nullptr, nullptr);
+  const dds_entity_t fw = dds_create_writer(pp, ft, nullptr, nullptr);
+  ASSERT_GT(rd, 0);
+  ASSERT_GT(fw, 0);
+
+  const auto dir = test::temp_dir("remote_joystick_device");
+  Child js({bin("omniexec-joystick"), "--device", tty, "--domain", std::to_string(dom), "--duration", "30"},
+           (dir / "js").string());
+  // The device: M2 at 1100 (left.x), M4 at 900 (right.y), body P at 1200.
+  const std::string frame = "ia1000b1100c1000d900p1200r1000o\r\n";
+  constexpr double kStick = 2.0 * 3.14159265358979323846 / 4096.0;  // the driver's default rad per count
+  constexpr double kImu = 3.14159265358979323846 / 2000.0;
+  // Defaults: left.x = -(M2 - 1000) k, right.y = +(M4 - 1000) k, roll = -(P - 1000) k_imu.
+  const double want_lx = -1.0 * (1100 - 1000) * kStick;
+  const double want_ry = 1.0 * (900 - 1000) * kStick;
+  const double want_roll = -1.0 * (1200 - 1000) * kImu;
+  omniexec_dds_HapticFeedback fb{};
+  fb.tau[0] = 0.0441;  // lx: M2 gets 1000 + round(p s tau / k_tau) = 1000 + (-1)(-1)(100) = 1100
+  bool got_sticks = false, got_feedback = false;
+  std::string from_device;
+  const auto end = Clock::now() + std::chrono::seconds(20);
+  while (Clock::now() < end && !(got_sticks && got_feedback)) {
+    [[maybe_unused]] const ssize_t w = ::write(master, frame.data(), frame.size());
+    fb.seq += 1;
+    dds_write(fw, &fb);
+    char buf[256];
+    for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;) from_device.append(buf, static_cast<std::size_t>(n));
+    // The torque comes back as the b field (servo M2, which measures left.x).
+    got_feedback = got_feedback || from_device.find("ia1000b1100c1000d1000o") != std::string::npos;
+    omniexec_dds_Sticks s{};
+    void* p = &s;
+    dds_sample_info_t info;
+    while (dds_take(rd, &p, &info, 1, 1) > 0) {
+      if (info.valid_data && s.valid == 1.0) {
+        EXPECT_EQ(s.left[0], want_lx);
+        EXPECT_EQ(s.right[1], want_ry);
+        EXPECT_EQ(s.body[0], want_roll);
+        EXPECT_GT(s.seq, 0u);
+        got_sticks = true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(got_sticks) << js.output();
+  EXPECT_TRUE(got_feedback) << "from the device: " << from_device.substr(0, 400) << js.output();
+  js.signal(SIGINT);
+  ASSERT_TRUE(js.wait(10));
+  EXPECT_EQ(js.exit_code(), 0) << js.output();
+  EXPECT_NE(js.output().find("(SIGINT)"), std::string::npos) << js.output();
+  // At exit the driver leaves the device without torque.
+  char buf[256];
+  for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;) from_device.append(buf, static_cast<std::size_t>(n));
+  EXPECT_EQ(from_device.rfind("ia1000b1000c1000d1000o"), from_device.size() - 22) << from_device.substr(
+      from_device.size() > 200 ? from_device.size() - 200 : 0);
+  dds_delete(pp);
+  ::close(slave);
+  ::close(master);
 }
 
 // --- two hosts: network namespaces ---
