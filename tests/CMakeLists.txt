@@ -55,7 +55,7 @@ if(TARGET omniexec_dds)
   # The remote joystick: the executive and omniexec-joystick as two processes
   # (loopback; and two network namespaces where `ip netns add` is permitted).
   omniexec_core_test(remote_joystick_test SOURCES remote_joystick_test.cpp LABELS "dds;realtime" TIMEOUT 600)
-  target_link_libraries(remote_joystick_test PRIVATE omniexec_dds omniexec_dds_types CycloneDDS::ddsc)
+  target_link_libraries(remote_joystick_test PRIVATE omniexec_dds omniexec_dds_types CycloneDDS::ddsc omniexec_alloc_counter)
   add_dependencies(remote_joystick_test omniexec-joystick omniexec_plugin_dds_joystick omniexec_plugin_finger omniexec_plugin_serial_joystick
     omniexec_plugin_rc_admittance omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
     omniexec_plugin_omni_static)

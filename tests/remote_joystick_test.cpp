@@ -34,8 +34,10 @@
 #include <vector>
 
 #include "dds_bridge.hpp"
+#include "executive.hpp"
 #include "omniexec_signals.h"
 #include "support.hpp"
+#include "support/alloc_counter.hpp"
 
 namespace omniexec {
 namespace {
@@ -490,6 +492,73 @@ TEST(RemoteJoystick, ToolDrivesTheRealDeviceThroughTheSerialDriver) {
   dds_delete(pp);
   ::close(slave);
   ::close(master);
+}
+
+// The whole paced tick of remote_joystick.yaml, the DDS bridge observing it,
+// with samples arriving, a silence (failsafe: its event queued on the tick)
+// and samples again (resume): no allocation on the tick thread.
+TEST(RemoteJoystick, PacedTickWithTheDdsJoystickDoesNotAllocate) {
+  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  const int dom = 65;
+  PluginLoader loader;
+  Scenario sc = load_scenario(test::source_path("scenarios/remote_joystick.yaml"),
+                              {"duration=3", "realtime.lock_memory=false", "realtime.priority=10",
+                               "dds.domain=" + std::to_string(dom), "tasks.joystick.params.domain=" + std::to_string(dom),
+                               "tasks.joystick.params.failsafe_timeout=0.2", "tasks.joystick.params.deadline=0.2"});
+  Executive exec(sc, loader);
+  const auto dir = test::temp_dir("remote_joystick_alloc");
+  exec.start((dir / "log.csv").string());
+  DdsBridge bridge(exec, sc.dds, sc.file);
+  exec.set_tick_observer(&bridge);
+  // The joystick: a C-API writer offering what the task requests.
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  const dds_entity_t tp = dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_deadline(q, DDS_MSECS(50));
+  dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(100));
+  const dds_entity_t wr = dds_create_writer(pp, tp, q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_GT(wr, 0);
+  std::atomic<bool> quit{false};
+  std::thread feeder([&] {
+    const auto t0 = Clock::now();
+    std::uint64_t seq = 0;
+    while (!quit.load()) {
+      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (el < 1.0 || el > 1.6) {  // silent for 0.6 s in between
+        omniexec_dds_Sticks x{};
+        x.valid = 1.0;
+        x.right[1] = 0.2;
+        x.seq = ++seq;
+        dds_write(wr, &x);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  test::g_allocations = 0;
+  test::t_counting = true;
+  int* volatile probe = new int(1);  // the counter counts in this binary
+  delete probe;
+  test::t_counting = false;
+  ASSERT_GT(test::g_allocations.load(), 0);
+  test::g_allocations = 0;
+  test::t_counting = true;
+  exec.run();
+  test::t_counting = false;
+  quit = true;
+  feeder.join();
+  exec.set_tick_observer(nullptr);
+  const RunSummary r = exec.finish();
+  bridge.close();
+  dds_delete(pp);
+  EXPECT_EQ(test::g_allocations.load(), 0) << "allocations on the paced tick with dds_joystick and the bridge";
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  // The run saw a resume, the failsafe and a resume again.
+  const Log log(test::read_file(dir / "log.csv"));
+  ASSERT_GT(log.rows, 100u);
+  EXPECT_GE(log["resumes.value"].back(), 2.0);
+  EXPECT_GE(log["failsafe_entries.value"].back(), 1.0);
 }
 
 // --- two hosts: network namespaces ---
