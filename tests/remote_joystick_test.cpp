@@ -156,7 +156,9 @@ struct Log {
     for (std::size_t r = 1; r < ls.size(); ++r) {
       std::stringstream s(ls[r]);
       std::size_t i = 0;
-      for (std::string c; std::getline(s, c, ',') && i < names.size(); ++i) col[names[i]].push_back(std::stod(c));
+      // strtod, not stod: the log holds subnormal values (stod throws on them).
+      for (std::string c; std::getline(s, c, ',') && i < names.size(); ++i)
+        col[names[i]].push_back(std::strtod(c.c_str(), nullptr));
     }
     rows = ls.size() - 1;
   }
@@ -173,7 +175,7 @@ std::optional<double> summary_metric(const std::string& json, const std::string&
   if (at == std::string::npos) return std::nullopt;
   const auto m = json.find("\"measured\": ", at);
   if (m == std::string::npos) return std::nullopt;
-  return std::stod(json.substr(m + 12));
+  return std::strtod(json.c_str() + m + 12, nullptr);
 }
 
 std::vector<std::string> executive_args(const std::string& out, int domain, double duration,
