@@ -59,6 +59,9 @@ if(TARGET omniexec_dds)
   add_dependencies(remote_joystick_test omniexec-joystick omniexec_plugin_dds_joystick omniexec_plugin_finger omniexec_plugin_serial_joystick
     omniexec_plugin_rc_admittance omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
     omniexec_plugin_omni_static)
+  # Not at the same time as the bridge's tests: a real-time executive beside
+  # dds_test's as-fast-as-possible best-effort run costs that one samples.
+  set_tests_properties(dds_test remote_joystick_test PROPERTIES RESOURCE_LOCK cyclone_dds_processes)
 endif()
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)
