@@ -364,6 +364,54 @@ TEST(DdsJoystick, FailsafeOnAMissedDeadline) {
   EXPECT_EQ(out(h, "resumes"), 2.0);
 }
 
+TEST(DdsJoystick, ManualLivelinessLostWhenTheWriterStopsAsserting) {
+  // A joystick process that hangs (alive, its participant still there, but
+  // its loop no longer asserting): manual_by_participant liveliness with a
+  // 0.2 s lease notices it while timeout and deadline are long.
+  use_loopback();
+  const int dom = kDomain + 8;
+  PluginHarness h("dds_joystick", "{domain: " + std::to_string(dom) +
+                                       ", failsafe_timeout: 5, deadline: 5, liveliness: manual_by_participant, "
+                                       "lease: 0.2}");
+  h.configure();
+  h.activate();
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  const dds_entity_t tp = dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_deadline(q, DDS_SECS(5));
+  dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_PARTICIPANT, DDS_MSECS(200));
+  const dds_entity_t wr = dds_create_writer(pp, tp, q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_GT(wr, 0);
+  ASSERT_TRUE(step_until(h, [&] {
+    dds_publication_matched_status_t st{};
+    return dds_get_publication_matched_status(wr, &st) == DDS_RETCODE_OK && st.current_count > 0;
+  }));
+  omniexec_dds_Sticks x = Joystick::good();
+  x.seq = 1;
+  ASSERT_EQ(dds_write(wr, &x), DDS_RETCODE_OK);
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "link_lost") == 0.0; }, [&] { dds_assert_liveliness(pp); }));
+  // Asserting, without new samples, for a while: it stays live (lease 0.2 s).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(600);
+  while (std::chrono::steady_clock::now() < until) {
+    dds_assert_liveliness(pp);
+    h.step();
+    ASSERT_EQ(out(h, "link_lost"), 0.0) << "failsafe while the writer asserts its liveliness";
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  // No more assertions: lost after the lease.
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "link_lost") == 1.0; }));
+  EXPECT_EQ(out(h, "failsafe_reason"), omniexec_dds_kFailsafeLiveliness);
+  EXPECT_EQ(out(h, "liveliness_lost"), 1.0);
+  // Asserting again (a sample asserts too): live again.
+  x.seq = 2;
+  ASSERT_EQ(dds_write(wr, &x), DDS_RETCODE_OK);
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "link_lost") == 0.0; }, [&] { dds_assert_liveliness(pp); }));
+  EXPECT_EQ(out(h, "resumes"), 2.0);
+  dds_delete(pp);
+}
+
 TEST(DdsJoystick, SourceInvalidIsAFailsafe) {
   use_loopback();
   const int dom = kDomain + 5;
