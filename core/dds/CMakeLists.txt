@@ -4,10 +4,17 @@
 # compiled with idlc (cyclonedds-tools) into one static library.
 idlc_generate(TARGET omniexec_dds_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/omniexec_signals.idl)
 set_target_properties(omniexec_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The ROS 2 message types (`dds.ros2: true`, ros2_topics.hpp), their own library.
+idlc_generate(TARGET omniexec_ros2_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs.idl)
+set_target_properties(omniexec_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(omniexec_dds SHARED dds_bridge.cpp)
+add_library(omniexec_dds SHARED dds_bridge.cpp ros2_topics.cpp)
 target_include_directories(omniexec_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(omniexec_dds PUBLIC omniexec_internal PRIVATE omniexec_dds_types CycloneDDS::ddsc)
+target_link_libraries(omniexec_dds PUBLIC omniexec_internal CycloneDDS::ddsc PRIVATE omniexec_dds_types omniexec_ros2_types)
+# Keep the generated ROS 2 descriptors private to the library, so a program
+# with its own IDL-compiled copy of the ROS 2 types (tests/dds_ros2_test.cpp)
+# uses its copy.
+target_link_options(omniexec_dds PRIVATE "LINKER:--exclude-libs,libomniexec_ros2_types.a")
 target_compile_definitions(omniexec_dds PRIVATE
   OMNIEXEC_DDS_LOOPBACK_XML="${CMAKE_CURRENT_SOURCE_DIR}/loopback.xml"
   OMNIEXEC_DDS_INSTALLED_XML="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/omniexec/dds/loopback.xml")

@@ -13,6 +13,7 @@
 
 #include "omniexec_signals.h"
 #include "recorder.hpp"
+#include "ros2_topics.hpp"
 #include "timing.hpp"
 
 namespace omniexec {
@@ -70,8 +71,10 @@ struct DdsBridge::Impl {
     std::vector<double> row;         // writer thread's pop buffer
     std::vector<std::max_align_t> sample;  // writer thread's sample buffer
     std::atomic<std::uint64_t> pushed{0}, dropped{0}, written{0}, errors{0};
+    Ros2Mirror* ros2 = nullptr;      // dds.ros2: the topic's ROS 2 mirror (owned by Impl::ros2), or none
   };
   std::vector<std::unique_ptr<Topic>> topics;
+  std::unique_ptr<Ros2Topics> ros2;  // dds.ros2 (ros2_topics.hpp), or null
   Topic events;
   dds_entity_t participant = 0;
   std::thread thread;
@@ -94,6 +97,7 @@ struct DdsBridge::Impl {
       std::memcpy(bytes + sizeof(double), tp.row.data() + 1, (tp.row.size() - 1) * sizeof(double));
       if (dds_write(tp.writer, bytes) < 0) tp.errors.fetch_add(1, std::memory_order_relaxed);
       else tp.written.fetch_add(1, std::memory_order_relaxed);
+      if (tp.ros2 != nullptr) tp.ros2->write(tp.row.data());  // same row, ROS 2 types
       ++n;
     }
     return n;
@@ -211,6 +215,22 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   }
   dds_delete_qos(data_qos);
 
+  // dds.ros2: ROS 2 mirrors of the topics that have a ROS 2 mapping.
+  if (config.ros2) {
+    try {
+      m.ros2 = std::make_unique<Ros2Topics>(m.participant);
+      for (auto& tp : m.topics) {
+        SignalType ty{};
+        if (tp->source != nullptr && exec.signal_type(tp->signal, ty)) {
+          tp->ros2 = m.ros2->add(tp->name.substr(std::strlen("omniexec/")), ty, where);
+        }
+      }
+    } catch (...) {
+      dds_delete(m.participant);
+      throw;
+    }
+  }
+
   // Run events: reliable, transient-local, keep-last 16, so a reader that
   // joins after the start still receives it.
   dds_qos_t* ev_qos = dds_create_qos();
@@ -277,6 +297,7 @@ bool DdsBridge::wait_for_readers(int readers, double timeout_s) const {
     };
     for (const auto& tp : impl_->topics) all = all && matched(tp->writer);
     all = all && matched(impl_->events.writer);
+    if (impl_->ros2) all = all && impl_->ros2->matched(readers);
     if (all) return true;
     if (std::chrono::steady_clock::now() > deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -304,6 +325,9 @@ std::vector<DdsTopicStats> DdsBridge::stats() const {
   };
   for (const auto& tp : impl_->topics) add(*tp);
   add(impl_->events);
+  if (impl_->ros2) {
+    for (auto& s : impl_->ros2->stats()) out.push_back(std::move(s));
+  }
   return out;
 }
 

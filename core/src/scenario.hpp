@@ -140,6 +140,7 @@ struct DdsConfig {
   std::string config;            ///< Cyclone XML file (resolved path) or ""
   std::int64_t wait_for_readers = 0;  ///< before the first tick, wait for this many readers per topic
   double wait_timeout_s = 10;    ///< ... at most this long (then run anyway, with a warning)
+  bool ros2 = false;             ///< also publish ROS 2 mirrors (rt/omniexec/..., core/dds/ros2_topics.hpp)
   std::string where;
 };
 

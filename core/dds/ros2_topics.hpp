@@ -1,0 +1,107 @@
+// Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
+//
+// ROS 2 mirrors of the bridge's topics (`dds.ros2: true`; README.md in this
+// folder). A mirror turns one fixed-size row that the bridge already queued
+// for a native topic ({tick, t, signal doubles...}) into ROS 2 messages
+// (types in ros2_msgs.idl) and writes them on topics named as ROS 2 names
+// them ("rt/" + the ROS topic). It runs on the bridge's writer thread only:
+// the tick side is unchanged.
+//
+//   native topic (signal type)     ROS 2 topic                 ROS 2 type
+//   omniexec/state (state)         rt/omniexec/pose            geometry_msgs/PoseStamped  (frame "world")
+//                                  rt/omniexec/twist           geometry_msgs/TwistStamped (frame "base_link")
+//   omniexec/K (state, K != state) rt/omniexec/K/pose, .../K/twist
+//   omniexec/K (reference)         rt/omniexec/K               geometry_msgs/PoseStamped  (frame "world")
+//   omniexec/K (wrench)            rt/omniexec/K               geometry_msgs/WrenchStamped ("world" or "base_link")
+//   omniexec/K (sticks)            rt/omniexec/K               sensor_msgs/Joy            (frame "joystick")
+// Other signal types (actuator command/state, timing, ...) have no mirror.
+//
+// Conversions (writer thread): quaternion (w, x, y, z) -> ROS (x, y, z, w);
+// twist expressed in B: linear = R_WB^T v_WB_W, angular = w_WB_B; stamp =
+// simulated time t_k. No frame convention changes: W is z up and B is FLU,
+// which is what ROS (REP 103) uses.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dds_bridge.hpp"
+#include "omniexec/signals.hpp"
+
+namespace omniexec {
+
+/// header.frame_id values of the ROS 2 mirrors.
+inline constexpr const char* kRos2WorldFrame = "world";      ///< W: world, z up (ENU-like, REP 103)
+inline constexpr const char* kRos2BodyFrame = "base_link";   ///< B: body, FLU
+inline constexpr const char* kRos2JoystickFrame = "joystick";  ///< C: joystick body
+
+/// One ROS 2 topic a mirror writes: DDS topic name and DDS type name.
+struct Ros2TopicName {
+  std::string topic;  ///< e.g. "rt/omniexec/pose"
+  std::string type;   ///< e.g. "geometry_msgs::msg::dds_::PoseStamped_"
+};
+
+/// The ROS 2 topics for the native topic `omniexec/<key>` of signal type
+/// `type`; empty when the type has no ROS 2 mapping.
+std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType type);
+
+/// Simulated time t (s, >= 0) as builtin_interfaces/Time (sec, nanosec),
+/// rounded to the nearest nanosecond.
+void ros2_stamp(double t, std::int32_t& sec, std::uint32_t& nanosec) noexcept;
+
+class Ros2Mirror;
+
+/// All mirrors of one bridge. Configure side: construct, add(); writer thread:
+/// Ros2Mirror::write(). The entities belong to the participant (deleted with it).
+class Ros2Topics {
+ public:
+  explicit Ros2Topics(dds_entity_t participant);
+  ~Ros2Topics();
+  Ros2Topics(const Ros2Topics&) = delete;
+  Ros2Topics& operator=(const Ros2Topics&) = delete;
+
+  /// Create the ROS 2 topics and writers mirroring native topic `omniexec/<key>`
+  /// of signal type `type` (`where` names it in errors). Returns nullptr when
+  /// the type has no mapping. Throws ScenarioError when a ROS 2 topic name is
+  /// already taken by another mirror or an entity cannot be created.
+  Ros2Mirror* add(const std::string& key, SignalType type, const std::string& where);
+
+  /// True when every mirror writer has at least `readers` matched readers.
+  bool matched(int readers) const;
+  /// Per ROS 2 writer: pushed = rows handed to the mirror, written, write_errors.
+  std::vector<DdsTopicStats> stats() const;
+
+ private:
+  dds_entity_t participant_;
+  std::vector<std::unique_ptr<Ros2Mirror>> mirrors_;
+};
+
+/// The mirror of one native topic: one or two ROS 2 writers.
+class Ros2Mirror {
+ public:
+  /// Writer thread (not real-time): convert `row` = {tick, t, signal doubles}
+  /// and write. noexcept; errors are counted. No allocation (strings and
+  /// sequences point into storage owned by the mirror).
+  void write(const double* row) noexcept;
+
+ private:
+  friend class Ros2Topics;
+  struct Out {
+    Ros2TopicName name;
+    dds_entity_t topic = 0;
+    dds_entity_t writer = 0;
+    std::atomic<std::uint64_t> written{0}, errors{0};
+  };
+  SignalType type_{};
+  std::string key_;
+  std::vector<std::unique_ptr<Out>> outs_;
+  std::atomic<std::uint64_t> rows_{0};
+  void put(Out& o, const void* sample) noexcept;
+};
+
+}  // namespace omniexec
