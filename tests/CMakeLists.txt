@@ -51,6 +51,11 @@ if(TARGET omniexec_dds)
   omniexec_core_test(dds_test SOURCES dds_test.cpp LABELS "dds")
   target_link_libraries(dds_test PRIVATE omniexec_dds omniexec_dds_types CycloneDDS::ddsc omniexec_alloc_counter)
   add_dependencies(dds_test omniexec-monitor omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
+  # ROS 2 compatibility (dds.ros2): a reader with its own IDL copy of the ROS 2 types.
+  idlc_generate(TARGET dds_ros2_reader_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/dds_ros2_reader.idl)
+  omniexec_core_test(dds_ros2_test SOURCES dds_ros2_test.cpp LABELS "dds")
+  target_link_libraries(dds_ros2_test PRIVATE omniexec_dds omniexec_dds_types dds_ros2_reader_types CycloneDDS::ddsc)
+  add_dependencies(dds_ros2_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
 endif()
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)

@@ -1,0 +1,415 @@
+// Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
+// ROS 2 compatibility of the DDS bridge (`dds.ros2: true`, core/dds/ros2_topics.hpp).
+// A reader written on the Cyclone C API with its own IDL-compiled copy of the
+// ROS 2 types (tests/dds_ros2_reader.idl, not core's) receives the mirrors
+// that the real omniexec binary (a child process) publishes on loopback; the
+// DDS topic and type names seen in discovery are exactly ROS 2's; the values
+// match log.csv at the same tick (pose verbatim, twist rotated into B); the
+// Joy mapping of the sticks signal; refusals.
+#include <dds/dds.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds_bridge.hpp"
+#include "dds_ros2_reader.h"  // the test's own copy of the ROS 2 types
+#include "omniexec_signals.h"
+#include "ros2_topics.hpp"
+#include "scenario.hpp"
+#include "support.hpp"
+
+namespace omniexec {
+namespace {
+
+constexpr int kDomain = 61;  // apart from dds_test's 41..44
+constexpr double kTol = 1e-12;
+
+void use_loopback() { setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1); }
+
+// A reader with ROS 2's default subscription QoS except the history (keep-all,
+// to count): reliable, volatile.
+dds_entity_t ros_reader(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* name) {
+  const dds_entity_t topic = dds_create_topic(pp, desc, name, nullptr, nullptr);
+  EXPECT_GT(topic, 0) << name;
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  const dds_entity_t rd = dds_create_reader(pp, topic, q, nullptr);
+  dds_delete_qos(q);
+  EXPECT_GT(rd, 0) << name;
+  return rd;
+}
+
+// Take everything (loaned samples: the strings and sequences are Cyclone's),
+// convert each with `f`.
+template <class Sample, class Out, class F>
+std::vector<Out> take_all(dds_entity_t rd, F f) {
+  std::vector<Out> out;
+  while (true) {
+    void* ptrs[64] = {};
+    dds_sample_info_t info[64];
+    const dds_return_t n = dds_take(rd, ptrs, info, 64, 64);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (info[i].valid_data) out.push_back(f(*static_cast<const Sample*>(ptrs[i])));
+    }
+    dds_return_loan(rd, ptrs, n);
+  }
+  return out;
+}
+
+struct Pose {
+  std::int64_t ns;
+  std::string frame;
+  double p[3], q[4];  // q as ROS: x, y, z, w
+};
+struct Vec6 {
+  std::int64_t ns;
+  std::string frame;
+  double a[3], b[3];
+};
+std::int64_t stamp_ns(const std_msgs_msg_dds__Header_& h) {
+  return static_cast<std::int64_t>(h.stamp.sec) * 1000000000LL + h.stamp.nanosec;
+}
+Pose to_pose(const geometry_msgs_msg_dds__PoseStamped_& s) {
+  const auto& p = s.pose;
+  return {stamp_ns(s.header), s.header.frame_id ? s.header.frame_id : "",
+          {p.position.x, p.position.y, p.position.z},
+          {p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w}};
+}
+
+// log.csv as columns by header name (without the unit), rows keyed by tick.
+struct Log {
+  std::map<std::string, std::size_t> col;
+  std::map<std::int64_t, std::vector<double>> rows;
+  double at(std::int64_t tick, const std::string& name) const {
+    return rows.at(tick).at(col.at(name));
+  }
+};
+Log read_log(const std::string& text) {
+  Log log;
+  const auto ls = test::lines(text);
+  std::stringstream hs(ls.at(0));
+  std::string h;
+  for (std::size_t i = 0; std::getline(hs, h, ','); ++i) log.col[h.substr(0, h.find(" ["))] = i;
+  for (std::size_t r = 1; r < ls.size(); ++r) {
+    std::vector<double> v;
+    std::stringstream rs(ls[r]);
+    std::string c;
+    while (std::getline(rs, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
+    log.rows[std::llround(v.at(0) * 1000.0)] = v;  // t [s] at 1 kHz -> tick
+  }
+  return log;
+}
+
+// v_B = R_WB^T v_W, written out independently of core (rotation matrix of
+// q = (w, x, y, z), transposed).
+void to_body(const double q[4], const double v[3], double out[3]) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double r00 = 1 - 2 * (y * y + z * z), r01 = 2 * (x * y - z * w), r02 = 2 * (x * z + y * w);
+  const double r10 = 2 * (x * y + z * w), r11 = 1 - 2 * (x * x + z * z), r12 = 2 * (y * z - x * w);
+  const double r20 = 2 * (x * z - y * w), r21 = 2 * (y * z + x * w), r22 = 1 - 2 * (x * x + y * y);
+  out[0] = r00 * v[0] + r10 * v[1] + r20 * v[2];
+  out[1] = r01 * v[0] + r11 * v[1] + r21 * v[2];
+  out[2] = r02 * v[0] + r12 * v[1] + r22 * v[2];
+}
+
+TEST(DdsRos2, TopicAndTypeNamesAreRos2s) {
+  // The test copy's type names: the strings ROS 2 (rmw_cyclonedds) uses.
+  EXPECT_STREQ(geometry_msgs_msg_dds__PoseStamped__desc.m_typename, "geometry_msgs::msg::dds_::PoseStamped_");
+  EXPECT_STREQ(geometry_msgs_msg_dds__TwistStamped__desc.m_typename, "geometry_msgs::msg::dds_::TwistStamped_");
+  EXPECT_STREQ(geometry_msgs_msg_dds__WrenchStamped__desc.m_typename, "geometry_msgs::msg::dds_::WrenchStamped_");
+  EXPECT_STREQ(sensor_msgs_msg_dds__Joy__desc.m_typename, "sensor_msgs::msg::dds_::Joy_");
+  // The mapping core publishes.
+  const auto st = ros2_topics_for("state", SignalType::State);
+  ASSERT_EQ(st.size(), 2u);
+  EXPECT_EQ(st[0].topic, "rt/omniexec/pose");
+  EXPECT_EQ(st[0].type, "geometry_msgs::msg::dds_::PoseStamped_");
+  EXPECT_EQ(st[1].topic, "rt/omniexec/twist");
+  EXPECT_EQ(st[1].type, "geometry_msgs::msg::dds_::TwistStamped_");
+  const auto truth = ros2_topics_for("truth", SignalType::State);
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_EQ(truth[0].topic, "rt/omniexec/truth/pose");
+  EXPECT_EQ(truth[1].topic, "rt/omniexec/truth/twist");
+  ASSERT_EQ(ros2_topics_for("reference", SignalType::Reference).size(), 1u);
+  EXPECT_EQ(ros2_topics_for("reference", SignalType::Reference)[0].topic, "rt/omniexec/reference");
+  EXPECT_EQ(ros2_topics_for("wrench_est", SignalType::Wrench)[0].type, "geometry_msgs::msg::dds_::WrenchStamped_");
+  EXPECT_EQ(ros2_topics_for("sticks", SignalType::Sticks)[0].topic, "rt/omniexec/sticks");
+  EXPECT_EQ(ros2_topics_for("sticks", SignalType::Sticks)[0].type, "sensor_msgs::msg::dds_::Joy_");
+  EXPECT_TRUE(ros2_topics_for("actuator_command", SignalType::ActuatorCommand).empty());
+}
+
+TEST(DdsRos2, StampIsSimulatedTimeInSecAndNanosec) {
+  std::int32_t sec = -1;
+  std::uint32_t ns = 1;
+  ros2_stamp(0.0, sec, ns);
+  EXPECT_EQ(sec, 0);
+  EXPECT_EQ(ns, 0u);
+  ros2_stamp(12.345, sec, ns);  // 12.345 s = 12 s + 345000000 ns (nearest ns)
+  EXPECT_EQ(sec, 12);
+  EXPECT_EQ(ns, 345000000u);
+  ros2_stamp(19999.0 / 1000.0, sec, ns);
+  EXPECT_EQ(sec, 19);
+  EXPECT_EQ(ns, 999000000u);
+}
+
+TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
+  use_loopback();
+  const dds_entity_t pp = dds_create_participant(kDomain, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  // Discovery: the writers' topic and type names, and their QoS.
+  const dds_entity_t pubs = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  ASSERT_GT(pubs, 0);
+  const dds_entity_t pose_rd = ros_reader(pp, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/omniexec/pose");
+  const dds_entity_t twist_rd = ros_reader(pp, &geometry_msgs_msg_dds__TwistStamped__desc, "rt/omniexec/twist");
+  const dds_entity_t ref_rd = ros_reader(pp, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/omniexec/reference");
+  const dds_entity_t wr_rd =
+      ros_reader(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, "rt/omniexec/wrench_est");
+  // dds.wait_for_readers waits for a reader on every topic, the native ones too.
+  std::vector<dds_entity_t> native;
+  for (auto [desc, name] : {std::pair{&omniexec_dds_State_desc, "omniexec/state"},
+                            std::pair{&omniexec_dds_Reference_desc, "omniexec/reference"},
+                            std::pair{&omniexec_dds_Wrench_desc, "omniexec/wrench_est"}}) {
+    native.push_back(dds_create_reader(pp, dds_create_topic(pp, desc, name, nullptr, nullptr), nullptr, nullptr));
+  }
+  dds_qos_t* evq = dds_create_qos();
+  dds_qset_reliability(evq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(evq, DDS_DURABILITY_TRANSIENT_LOCAL);
+  native.push_back(dds_create_reader(
+      pp, dds_create_topic(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", nullptr, nullptr), evq, nullptr));
+  dds_delete_qos(evq);
+  for (auto rd : native) ASSERT_GT(rd, 0);
+
+  const auto out = test::temp_dir("dds_ros2_run");
+  const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", out.string(),
+                                "--set", "dds.ros2=true", "--set", "dds.domain=" + std::to_string(kDomain),
+                                "--set", "dds.wait_for_readers=1", "--set", "record.rate=1000", "--set",
+                                "dds.topics={state: {rate: 1000}, reference: {rate: 100}, wrench_est: {rate: 100}}"},
+                               "dds");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err.find("warning: dds"), std::string::npos) << r.err;
+  // The CLI's per-topic report: each mirror wrote every row its native topic
+  // wrote (in simulated time the 1 kHz state may overrun its ring: counted drops).
+  auto written = [&](const std::string& topic) -> long long {
+    for (const auto& l : test::lines(r.out)) {
+      std::istringstream ls(l);
+      std::string dds, name, word;
+      long long n = -1;
+      if (ls >> dds >> name >> n >> word && dds == "dds:" && name == topic && word == "written,") return n;
+    }
+    ADD_FAILURE() << "no report line for " << topic << " in\n" << r.out;
+    return -1;
+  };
+  EXPECT_EQ(written("rt/omniexec/pose"), written("omniexec/state"));
+  EXPECT_EQ(written("rt/omniexec/twist"), written("omniexec/state"));
+  EXPECT_EQ(written("rt/omniexec/reference"), 2001);
+  EXPECT_EQ(written("rt/omniexec/wrench_est"), 2001);
+
+  // Discovery data of the child's writers: exact ROS 2 names, reliable, volatile.
+  std::map<std::string, std::string> types;
+  std::map<std::string, dds_reliability_kind_t> reliability;
+  std::map<std::string, dds_durability_kind_t> durability;
+  {
+    void* ptrs[64] = {};
+    dds_sample_info_t info[64];
+    const dds_return_t n = dds_read(pubs, ptrs, info, 64, 64);
+    for (int i = 0; i < n; ++i) {
+      if (!info[i].valid_data) continue;
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(ptrs[i]);
+      if (std::string(e->topic_name).rfind("rt/", 0) != 0) continue;
+      types[e->topic_name] = e->type_name;
+      dds_reliability_kind_t rk{};
+      dds_duration_t blk{};
+      if (dds_qget_reliability(e->qos, &rk, &blk)) reliability[e->topic_name] = rk;
+      dds_durability_kind_t dk{};
+      if (dds_qget_durability(e->qos, &dk)) durability[e->topic_name] = dk;
+    }
+    if (n > 0) dds_return_loan(pubs, ptrs, n);
+  }
+  // Our own readers are not in DCPSPublication; the child's four writers are.
+  const std::map<std::string, std::string> want = {
+      {"rt/omniexec/pose", "geometry_msgs::msg::dds_::PoseStamped_"},
+      {"rt/omniexec/twist", "geometry_msgs::msg::dds_::TwistStamped_"},
+      {"rt/omniexec/reference", "geometry_msgs::msg::dds_::PoseStamped_"},
+      {"rt/omniexec/wrench_est", "geometry_msgs::msg::dds_::WrenchStamped_"}};
+  EXPECT_EQ(types, want);
+  for (const auto& [name, type] : want) {
+    EXPECT_EQ(reliability[name], DDS_RELIABILITY_RELIABLE) << name;
+    EXPECT_EQ(durability[name], DDS_DURABILITY_VOLATILE) << name;
+  }
+
+  const Log log = read_log(test::read_file(out / "log.csv"));
+  ASSERT_EQ(log.rows.size(), 20001u);
+  const auto poses = take_all<geometry_msgs_msg_dds__PoseStamped_, Pose>(pose_rd, to_pose);
+  const auto refs = take_all<geometry_msgs_msg_dds__PoseStamped_, Pose>(ref_rd, to_pose);
+  const auto twists = take_all<geometry_msgs_msg_dds__TwistStamped_, Vec6>(twist_rd, [](const auto& s) {
+    const auto& t = s.twist;
+    return Vec6{stamp_ns(s.header), s.header.frame_id ? s.header.frame_id : "",
+                {t.linear.x, t.linear.y, t.linear.z}, {t.angular.x, t.angular.y, t.angular.z}};
+  });
+  const auto wrenches = take_all<geometry_msgs_msg_dds__WrenchStamped_, Vec6>(wr_rd, [](const auto& s) {
+    const auto& w = s.wrench;
+    return Vec6{stamp_ns(s.header), s.header.frame_id ? s.header.frame_id : "",
+                {w.force.x, w.force.y, w.force.z}, {w.torque.x, w.torque.y, w.torque.z}};
+  });
+  std::printf("received: pose %zu/20001, twist %zu/20001, reference %zu/2001, wrench_est %zu/2001\n", poses.size(),
+              twists.size(), refs.size(), wrenches.size());
+  // Reliable on loopback with a keep-all reader: all, or nearly all, arrive.
+  EXPECT_GT(poses.size(), 20001u / 2);
+  EXPECT_LE(poses.size(), 20001u);
+  EXPECT_GT(twists.size(), 20001u / 2);
+  EXPECT_GT(refs.size(), 2001u / 2);
+  EXPECT_GT(wrenches.size(), 2001u / 2);
+
+  // Stamps are simulated time on the topic's ticks: t_k = k / 1000 s.
+  auto tick_of = [](std::int64_t ns) {
+    EXPECT_EQ(ns % 1000000, 0) << "stamp " << ns << " ns is not on a 1 kHz tick";
+    return ns / 1000000;
+  };
+  std::int64_t prev = -1;
+  for (const auto& p : poses) {
+    const std::int64_t k = tick_of(p.ns);
+    EXPECT_GT(k, prev) << "pose stamps in order";
+    prev = k;
+    ASSERT_TRUE(log.rows.count(k)) << "tick " << k;
+    EXPECT_EQ(p.frame, "world");
+    // Position verbatim; quaternion reordered to ROS's (x, y, z, w).
+    EXPECT_NEAR(p.p[0], log.at(k, "state.p_WB.x"), kTol) << "tick " << k;
+    EXPECT_NEAR(p.p[1], log.at(k, "state.p_WB.y"), kTol) << "tick " << k;
+    EXPECT_NEAR(p.p[2], log.at(k, "state.p_WB.z"), kTol) << "tick " << k;
+    EXPECT_NEAR(p.q[0], log.at(k, "state.q_WB.x"), kTol);
+    EXPECT_NEAR(p.q[1], log.at(k, "state.q_WB.y"), kTol);
+    EXPECT_NEAR(p.q[2], log.at(k, "state.q_WB.z"), kTol);
+    EXPECT_NEAR(p.q[3], log.at(k, "state.q_WB.w"), kTol);
+  }
+  // Sane: the final pose is the step's target (1.0, 0.5, 1.5) m, yaw 0.5 rad.
+  const Pose& last = poses.back();
+  if (last.ns == 20000000000LL) {
+    EXPECT_NEAR(last.p[0], 1.0, 0.01);
+    EXPECT_NEAR(last.p[1], 0.5, 0.01);
+    EXPECT_NEAR(last.p[2], 1.5, 0.01);
+    EXPECT_NEAR(2.0 * std::atan2(last.q[2], last.q[3]), 0.5, 0.01);  // yaw of a near-pure-yaw quaternion
+  }
+  bool moved = false;
+  for (const auto& tw : twists) {
+    const std::int64_t k = tick_of(tw.ns);
+    EXPECT_EQ(tw.frame, "base_link");
+    const double q[4] = {log.at(k, "state.q_WB.w"), log.at(k, "state.q_WB.x"), log.at(k, "state.q_WB.y"),
+                         log.at(k, "state.q_WB.z")};
+    const double v[3] = {log.at(k, "state.v_WB_W.x"), log.at(k, "state.v_WB_W.y"), log.at(k, "state.v_WB_W.z")};
+    double v_B[3];
+    to_body(q, v, v_B);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(tw.a[i], v_B[i], 1e-12) << "twist.linear tick " << k;
+    EXPECT_NEAR(tw.b[0], log.at(k, "state.w_WB_B.x"), kTol);
+    EXPECT_NEAR(tw.b[1], log.at(k, "state.w_WB_B.y"), kTol);
+    EXPECT_NEAR(tw.b[2], log.at(k, "state.w_WB_B.z"), kTol);
+    moved = moved || std::hypot(tw.a[0], tw.a[1], tw.a[2]) > 0.1;
+  }
+  EXPECT_TRUE(moved) << "the step to (1, 0.5, 1.5) m shows in the twist";
+  for (const auto& p : refs) {
+    const std::int64_t k = tick_of(p.ns);
+    EXPECT_EQ(k % 10, 0);
+    EXPECT_EQ(p.frame, "world");
+    EXPECT_NEAR(p.p[2], log.at(k, "reference.p_WB.z"), kTol);
+    EXPECT_NEAR(p.p[2], k < 3000 ? 1.0 : 1.5, kTol) << "reference tick " << k;
+    EXPECT_NEAR(p.q[3], log.at(k, "reference.q_WB.w"), kTol);
+  }
+  bool saw_push = false;
+  for (const auto& w : wrenches) {
+    const std::int64_t k = tick_of(w.ns);
+    const double frame = log.at(k, "wrench_est.frame");
+    EXPECT_EQ(w.frame, frame == 1.0 ? "base_link" : "world") << "wrench_est.frame " << frame;
+    EXPECT_NEAR(w.a[0], log.at(k, "wrench_est.f.x"), kTol);
+    EXPECT_NEAR(w.a[1], log.at(k, "wrench_est.f.y"), kTol);
+    EXPECT_NEAR(w.b[2], log.at(k, "wrench_est.tau.z"), kTol);
+    if (k > 13000 && k < 14000) saw_push = saw_push || std::hypot(w.a[0], w.a[1], w.a[2]) > 4.0;
+  }
+  EXPECT_TRUE(saw_push) << "the 5 N push during [12, 14) s in rt/omniexec/wrench_est";
+  dds_delete(pp);
+}
+
+TEST(DdsRos2, SticksMapToJoy) {
+  // The bridge publishes no native sticks topic yet (omniexec_signals.idl has
+  // no Sticks type); the mirror is exercised directly on a real participant,
+  // the way the bridge's writer thread calls it.
+  use_loopback();
+  const dds_entity_t pp = dds_create_participant(kDomain + 1, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Ros2Topics ros2(pp);
+  Ros2Mirror* joy = ros2.add("sticks", SignalType::Sticks, "test");
+  ASSERT_NE(joy, nullptr);
+  const dds_entity_t rd = ros_reader(pp, &sensor_msgs_msg_dds__Joy__desc, "rt/omniexec/sticks");
+  for (int i = 0; i < 200 && !ros2.matched(1); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(ros2.matched(1));
+  // Row: tick, t, then Sticks: left x y, right x y, body roll pitch, rate[4], valid.
+  const double rows[2][13] = {{250, 0.25, 0.1, -0.2, 0.3, -0.4, 0.05, -0.06, 9, 9, 9, 9, 1},
+                              {500, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
+  for (const auto& row : rows) joy->write(row);
+  struct J {
+    std::int64_t ns;
+    std::string frame;
+    std::vector<float> axes;
+    std::vector<std::int32_t> buttons;
+  };
+  std::vector<J> got;
+  for (int i = 0; i < 200 && got.size() < 2; ++i) {
+    for (auto& j : take_all<sensor_msgs_msg_dds__Joy_, J>(rd, [](const sensor_msgs_msg_dds__Joy_& s) {
+           return J{stamp_ns(s.header), s.header.frame_id, {s.axes._buffer, s.axes._buffer + s.axes._length},
+                    {s.buttons._buffer, s.buttons._buffer + s.buttons._length}};
+         })) {
+      got.push_back(j);
+    }
+    if (got.size() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].ns, 250000000);
+  EXPECT_EQ(got[0].frame, "joystick");
+  EXPECT_EQ(got[0].axes, (std::vector<float>{0.1f, -0.2f, 0.3f, -0.4f, 0.05f, -0.06f}));
+  EXPECT_EQ(got[0].buttons, (std::vector<std::int32_t>{1}));
+  EXPECT_EQ(got[1].ns, 500000000);
+  EXPECT_EQ(got[1].buttons, (std::vector<std::int32_t>{0}));  // failsafe: not valid
+  const auto st = ros2.stats();
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].topic, "rt/omniexec/sticks");
+  EXPECT_EQ(st[0].pushed, 2u);
+  EXPECT_EQ(st[0].written, 2u);
+  dds_delete(pp);
+}
+
+TEST(DdsRos2, Refusals) {
+  use_loopback();
+  const dds_entity_t pp = dds_create_participant(kDomain + 2, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  {
+    Ros2Topics ros2(pp);
+    EXPECT_EQ(ros2.add("actuator_command", SignalType::ActuatorCommand, "x.yaml"), nullptr);  // no mapping
+    ASSERT_NE(ros2.add("state", SignalType::State, "x.yaml"), nullptr);
+    try {
+      ros2.add("pose", SignalType::Reference, "x.yaml:3");  // would be rt/omniexec/pose too
+      FAIL() << "expected a refusal";
+    } catch (const ScenarioError& e) {
+      EXPECT_STREQ(e.what(),
+                   "x.yaml:3: dds.ros2: ROS 2 topic 'rt/omniexec/pose' of dds.topics.pose is already the mirror "
+                   "of dds.topics.state; rename one of them");
+    }
+  }
+  dds_delete(pp);
+  try {
+    load_scenario(test::source_path("scenarios/hover_step.yaml"), {"dds.ros2=maybe"});
+    FAIL() << "expected a refusal";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("dds.ros2: expected true or false, got 'maybe'"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace omniexec
