@@ -56,6 +56,10 @@ if(TARGET omniexec_dds)
   omniexec_core_test(dds_ros2_test SOURCES dds_ros2_test.cpp LABELS "dds")
   target_link_libraries(dds_ros2_test PRIVATE omniexec_dds omniexec_dds_types dds_ros2_reader_types CycloneDDS::ddsc)
   add_dependencies(dds_ros2_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
+  # omniexec-monitor record/latency/errors/help against real runs.
+  omniexec_core_test(dds_monitor_test SOURCES dds_monitor_test.cpp LABELS "dds")
+  target_link_libraries(dds_monitor_test PRIVATE omniexec_dds)
+  add_dependencies(dds_monitor_test omniexec-monitor omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
 endif()
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)

@@ -1,55 +1,60 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 //
 // omniexec-monitor: look at omniexec's DDS topics (core/dds/README.md).
-//   omniexec-monitor list [--domain D] [--seconds S]     topics and types seen
-//   omniexec-monitor echo TOPIC [--domain D] [--count N] [--seconds S]
-//   omniexec-monitor hz TOPIC [--domain D] [--seconds S]  sample rate
-// TOPIC is the full DDS name ("omniexec/state") or the key ("state").
-// Binds to loopback through core/dds/loopback.xml unless CYCLONEDDS_URI is set.
+//   list                       topics and types with a writer
+//   echo TOPIC                 print samples
+//   hz TOPIC...                received sample rate
+//   record TOPIC... --out DIR  received samples to one CSV per topic (complete on SIGINT)
+//   latency TOPIC...           source timestamp -> reception: p50, p99, max per topic
+// TOPIC is the full DDS name ("omniexec/state", "rt/omniexec/pose") or a key
+// ("state" = "omniexec/state"). Binds to loopback through core/dds/loopback.xml
+// unless CYCLONEDDS_URI is set. `omniexec-monitor --help` and `... CMD --help`.
 #include <dds/dds.h>
 
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "dds_bridge.hpp"
-#include "omniexec/signals.hpp"
-#include "omniexec_signals.h"
+#include "monitor_types.hpp"
 
 namespace {
 
-struct TypeEntry {
-  const dds_topic_descriptor_t* desc;
-  omniexec::SignalType signal;  // field names; kCount for timing/events
-  std::size_t size;
+using omniexec::monitor::MonitorType;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+struct Options {
+  int domain = 0;
+  double wait = 10;      // s: discovery of the topics' writers
+  double seconds = -1;   // s: receiving; < 0 = the command's default, 0 = until SIGINT / --count
+  long count = -1;       // samples per topic, < 0 unlimited
+  std::vector<std::string> topics;
+  std::string out;       // record: directory
+  bool quiet = false;
 };
 
-const std::map<std::string, TypeEntry>& types() {
-  using omniexec::SignalType;
-  static const std::map<std::string, TypeEntry> t = {
-      {"omniexec::dds::State", {&omniexec_dds_State_desc, SignalType::State, sizeof(omniexec_dds_State)}},
-      {"omniexec::dds::Reference", {&omniexec_dds_Reference_desc, SignalType::Reference, sizeof(omniexec_dds_Reference)}},
-      {"omniexec::dds::Wrench", {&omniexec_dds_Wrench_desc, SignalType::Wrench, sizeof(omniexec_dds_Wrench)}},
-      {"omniexec::dds::ActuatorCommand",
-       {&omniexec_dds_ActuatorCommand_desc, SignalType::ActuatorCommand, sizeof(omniexec_dds_ActuatorCommand)}},
-      {"omniexec::dds::ActuatorState",
-       {&omniexec_dds_ActuatorState_desc, SignalType::ActuatorState, sizeof(omniexec_dds_ActuatorState)}},
-      {"omniexec::dds::Timing", {&omniexec_dds_Timing_desc, SignalType::kCount, sizeof(omniexec_dds_Timing)}},
-      {"omniexec::dds::RunEvent", {&omniexec_dds_RunEvent_desc, SignalType::kCount, sizeof(omniexec_dds_RunEvent)}},
-  };
-  return t;
-}
+std::string full_name(const std::string& t) { return t.find('/') == std::string::npos ? "omniexec/" + t : t; }
 
-// Discovered writers: topic name -> type name, for `seconds`.
-std::map<std::string, std::string> discover(dds_entity_t pp, double seconds, const std::string& want = {}) {
+// Writers seen in discovery: topic name -> type name. Stops early once every
+// name in `want` is present, else after `seconds`.
+std::map<std::string, std::string> discover(dds_entity_t pp, double seconds, const std::vector<std::string>& want) {
   std::map<std::string, std::string> found;
   const dds_entity_t rd = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
+  while (!g_stop) {
     void* samples[16] = {};
     dds_sample_info_t info[16];
     const dds_return_t n = dds_read(rd, samples, info, 16, 16);
@@ -59,118 +64,298 @@ std::map<std::string, std::string> discover(dds_entity_t pp, double seconds, con
       if (std::strncmp(e->topic_name, "DCPS", 4) != 0) found[e->topic_name] = e->type_name;
     }
     if (n > 0) dds_return_loan(rd, samples, n);
-    if (!want.empty() && found.count(want)) break;
+    if (!want.empty() && std::all_of(want.begin(), want.end(), [&](const auto& w) { return found.count(w); })) break;
+    if (std::chrono::steady_clock::now() >= end) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   dds_delete(rd);
   return found;
 }
 
-void print_sample(const TypeEntry& t, const std::string& type_name, const void* s) {
-  if (type_name == "omniexec::dds::RunEvent") {
-    const auto* e = static_cast<const omniexec_dds_RunEvent*>(s);
-    std::printf("event %s tick %lld t %.6f status %d wall_ns %lld\n", e->kind == 0 ? "start" : "stop",
-                static_cast<long long>(e->tick), e->t, e->status, static_cast<long long>(e->wall_ns));
-    return;
+// "omniexec-monitor: topic 'x': <why>. Topics with a writer on domain D: ..."
+void unknown_topic(const std::string& topic, const std::string& why, const std::map<std::string, std::string>& found,
+                   const Options& o) {
+  std::string valid;
+  for (const auto& [name, type] : found) {
+    if (omniexec::monitor::find_type(type) == nullptr) continue;
+    valid += "\n  " + name + "  (" + type + ")";
   }
-  std::int64_t tick;
-  std::memcpy(&tick, s, sizeof tick);
-  const double* d = static_cast<const double*>(s) + 1;
-  std::printf("tick %lld t %.6f", static_cast<long long>(tick), d[0]);
-  if (t.signal == omniexec::SignalType::kCount) {  // Timing
-    std::printf(" tick_compute %.3e s wakeup_latency %.3e s deadline_misses %g\n", d[1], d[2], d[3]);
-    return;
+  if (valid.empty()) {
+    valid = " none (is omniexec running with dds enabled on domain " + std::to_string(o.domain) +
+            "? it publishes omniexec/state, omniexec/reference, omniexec/wrench_est, omniexec/actuator_command, "
+            "omniexec/actuator_state, omniexec/timing, omniexec/events and with dds.ros2 rt/omniexec/pose, "
+            "rt/omniexec/twist, rt/omniexec/reference, rt/omniexec/wrench_est)";
   }
-  for (const auto& f : omniexec::signal_type_info(t.signal).fields) {
-    std::printf(" %s [", f.name);
-    for (int i = 0; i < f.count; ++i) std::printf("%s%.6g", i ? " " : "", d[1 + f.offset + i]);
-    std::printf("] %s", f.unit);
-  }
-  std::printf("\n");
+  std::fprintf(stderr, "omniexec-monitor: topic '%s': %s. Topics with a writer on domain %d:%s\n", topic.c_str(),
+               why.c_str(), o.domain, valid.c_str());
 }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: omniexec-monitor list [--domain D] [--seconds S]\n"
-               "       omniexec-monitor echo TOPIC [--domain D] [--count N] [--seconds S]\n"
-               "       omniexec-monitor hz TOPIC [--domain D] [--seconds S]\n");
-  return 2;
+// One subscribed topic.
+struct Sub {
+  std::string topic;
+  const MonitorType* type = nullptr;
+  dds_entity_t reader = 0;
+  long n = 0;
+  std::chrono::steady_clock::time_point first{}, last{};
+  std::vector<std::int64_t> latency_ns;  // latency: reception - source timestamp
+  std::FILE* csv = nullptr;              // record
+  std::string path;
+  std::string line;
+};
+
+std::string csv_file_name(const std::string& topic) {
+  std::string s = topic;
+  std::replace(s.begin(), s.end(), '/', '_');
+  return s + ".csv";
+}
+
+double percentile_us(std::vector<std::int64_t>& v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  std::size_t i = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);  // nearest rank
+  return static_cast<double>(v[std::min(i, v.size() - 1)]) * 1e-3;
+}
+
+int run(const std::string& cmd, Options& o) {
+  if (const char* env = std::getenv("CYCLONEDDS_URI"); env == nullptr || *env == '\0') {
+    const std::string def = omniexec::dds_default_config_path();
+    if (!def.empty()) setenv("CYCLONEDDS_URI", ("file://" + def).c_str(), 1);
+  }
+  const dds_entity_t pp = dds_create_participant(o.domain, nullptr, nullptr);
+  if (pp < 0) {
+    std::fprintf(stderr, "omniexec-monitor: cannot create a participant on domain %d (CYCLONEDDS_URI=%s): %s\n",
+                 o.domain, std::getenv("CYCLONEDDS_URI") ? std::getenv("CYCLONEDDS_URI") : "", dds_strretcode(pp));
+    return 1;
+  }
+  struct Guard {
+    dds_entity_t pp;
+    ~Guard() { dds_delete(pp); }
+  } guard{pp};
+
+  if (cmd == "list") {
+    for (const auto& [name, type] : discover(pp, o.seconds < 0 ? 2.0 : o.seconds, {})) {
+      std::printf("%-28s %s\n", name.c_str(), type.c_str());
+    }
+    return 0;
+  }
+
+  std::vector<std::string> want;
+  for (const auto& t : o.topics) want.push_back(full_name(t));
+  const auto found = discover(pp, o.wait, want);
+  if (g_stop) return 130;
+  std::vector<std::unique_ptr<Sub>> subs;
+  for (const auto& name : want) {
+    const auto it = found.find(name);
+    if (it == found.end()) {
+      char why[96];
+      std::snprintf(why, sizeof why, "no writer seen within %g s (--wait)", o.wait);
+      unknown_topic(name, why, found, o);
+      return 1;
+    }
+    const MonitorType* mt = omniexec::monitor::find_type(it->second);
+    if (mt == nullptr) {
+      unknown_topic(name, "its type " + it->second + " is not one omniexec-monitor reads", found, o);
+      return 1;
+    }
+    auto s = std::make_unique<Sub>();
+    s->topic = name;
+    s->type = mt;
+    const dds_entity_t tp = dds_create_topic(pp, mt->desc, name.c_str(), nullptr, nullptr);
+    if (tp < 0) {
+      std::fprintf(stderr, "omniexec-monitor: topic '%s': cannot create it: %s\n", name.c_str(), dds_strretcode(tp));
+      return 1;
+    }
+    // Request what the writer offers: best-effort for omniexec's data topics,
+    // reliable for the ROS 2 mirrors, reliable + transient-local for events.
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, mt->reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
+    if (mt->events) dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    s->reader = dds_create_reader(pp, tp, q, nullptr);
+    dds_delete_qos(q);
+    if (s->reader < 0) {
+      std::fprintf(stderr, "omniexec-monitor: topic '%s': cannot create a reader: %s\n", name.c_str(),
+                   dds_strretcode(s->reader));
+      return 1;
+    }
+    subs.push_back(std::move(s));
+  }
+
+  if (cmd == "record") {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) {
+      std::fprintf(stderr, "omniexec-monitor: record --out %s: %s\n", o.out.c_str(), ec.message().c_str());
+      return 1;
+    }
+    for (auto& s : subs) {
+      s->path = (std::filesystem::path(o.out) / csv_file_name(s->topic)).string();
+      s->csv = std::fopen(s->path.c_str(), "w");
+      if (s->csv == nullptr) {
+        std::fprintf(stderr, "omniexec-monitor: record: cannot write %s: %s\n", s->path.c_str(), std::strerror(errno));
+        return 1;
+      }
+      std::string h = "source_timestamp_ns,reception_ns";
+      for (const auto& c : s->type->columns) h += "," + c;
+      std::fprintf(s->csv, "%s\n", h.c_str());
+    }
+  }
+  if (cmd == "latency") {
+    for (auto& s : subs) s->latency_ns.reserve(1 << 16);
+  }
+
+  const dds_entity_t ws = dds_create_waitset(pp);
+  for (auto& s : subs) {
+    const dds_entity_t rc = dds_create_readcondition(s->reader, DDS_ANY_STATE);
+    dds_waitset_attach(ws, rc, 0);
+  }
+  double seconds = o.seconds;
+  if (seconds < 0) seconds = (cmd == "echo" || cmd == "hz") ? 10.0 : 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto end = t0 + std::chrono::duration<double>(seconds);
+  auto all_counted = [&] {
+    return o.count >= 0 && std::all_of(subs.begin(), subs.end(), [&](const auto& s) { return s->n >= o.count; });
+  };
+  while (!g_stop && !all_counted()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (seconds > 0 && now >= end) break;
+    dds_duration_t timeout = DDS_MSECS(100);  // re-check SIGINT and the deadline
+    if (seconds > 0) timeout = std::min<dds_duration_t>(timeout, std::chrono::duration_cast<std::chrono::nanoseconds>(end - now).count());
+    dds_waitset_wait(ws, nullptr, 0, timeout);
+    for (auto& s : subs) {
+      while (o.count < 0 || s->n < o.count) {
+        void* p = nullptr;
+        dds_sample_info_t info;
+        if (dds_take(s->reader, &p, &info, 1, 1) <= 0) break;
+        const dds_time_t received = dds_time();
+        if (info.valid_data) {
+          s->last = std::chrono::steady_clock::now();
+          if (s->n == 0) s->first = s->last;
+          ++s->n;
+          if (cmd == "echo") {
+            s->line.clear();
+            s->type->echo(p, s->line);
+            std::printf("%s\n", s->line.c_str());
+            std::fflush(stdout);
+          } else if (cmd == "record") {
+            s->line = std::to_string(info.source_timestamp) + "," + std::to_string(received) + ",";
+            s->type->csv(p, s->line);
+            s->line.back() = '\n';  // the last cell's comma
+            std::fputs(s->line.c_str(), s->csv);
+          } else if (cmd == "latency") {
+            s->latency_ns.push_back(received - info.source_timestamp);
+          }
+        }
+        dds_return_loan(s->reader, &p, 1);
+      }
+    }
+  }
+
+  for (auto& s : subs) {
+    if (cmd == "hz") {
+      const double span = std::chrono::duration<double>(s->last - s->first).count();
+      std::printf("%s: %ld samples, %.1f Hz\n", s->topic.c_str(), s->n, s->n > 1 && span > 0 ? (s->n - 1) / span : 0.0);
+    } else if (cmd == "record") {
+      std::fclose(s->csv);
+      if (!o.quiet) std::printf("recorded %ld samples of %s to %s\n", s->n, s->topic.c_str(), s->path.c_str());
+    }
+  }
+  if (cmd == "latency") {
+    std::printf("# one-way latency, writer's dds_write (source timestamp) -> this reader's take, us\n");
+    std::printf("%-26s %8s %9s %9s %9s %9s\n", "topic", "samples", "min", "p50", "p99", "max");
+    for (auto& s : subs) {
+      auto& v = s->latency_ns;
+      const double mn = v.empty() ? 0 : static_cast<double>(*std::min_element(v.begin(), v.end())) * 1e-3;
+      const double mx = v.empty() ? 0 : static_cast<double>(*std::max_element(v.begin(), v.end())) * 1e-3;
+      const double p50 = percentile_us(v, 0.50), p99 = percentile_us(v, 0.99);
+      std::printf("%-26s %8zu %9.1f %9.1f %9.1f %9.1f\n", s->topic.c_str(), v.size(), mn, p50, p99, mx);
+    }
+  }
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage();
-  const std::string cmd = argv[1];
-  std::string topic;
-  int domain = 0;
-  long count = -1;
-  double seconds = cmd == "list" ? 2.0 : 10.0;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--domain" && (v = next())) domain = std::atoi(v);
-    else if (a == "--count" && (v = next())) count = std::atol(v);
-    else if (a == "--seconds" && (v = next())) seconds = std::atof(v);
-    else if (topic.empty() && a[0] != '-') topic = a;
-    else return usage();
+  CLI::App app{
+      "omniexec-monitor: list, echo, count, record and time omniexec's DDS topics (core/dds/README.md).\n"
+      "TOPIC is a full DDS topic name (omniexec/state, rt/omniexec/pose) or an omniexec key (state =\n"
+      "omniexec/state). Binds to loopback (core/dds/loopback.xml) unless CYCLONEDDS_URI is set."};
+  app.footer(
+      "Examples:\n"
+      "  omniexec-monitor list --domain 0\n"
+      "  omniexec-monitor echo state --count 5\n"
+      "  omniexec-monitor hz state rt/omniexec/pose --seconds 5\n"
+      "  omniexec-monitor record state reference --out rec/      (Ctrl-C to stop)\n"
+      "  omniexec-monitor latency state --seconds 10\n"
+      "Each command has its own --help. Exit status: 0 ok, 1 unknown topic or DDS error, 2 usage.");
+  app.require_subcommand(1);
+  Options o;
+  auto common = [&](CLI::App* c, bool topics, bool many) {
+    c->add_option("--domain", o.domain, "DDS domain id (the scenario's dds.domain)")->default_val(0)->check(
+        CLI::Range(0, 230));
+    if (!topics) return;
+    c->add_option("topics", o.topics, many ? "topics to read (one or more)" : "topic to read")
+        ->required()
+        ->expected(1, many ? -1 : 1);
+    c->add_option("--wait", o.wait, "s to wait for the topics' writers to appear in discovery")->default_val(10)->check(
+        CLI::PositiveNumber);
+    c->add_option("--count", o.count, "stop after N samples of every topic")->check(CLI::NonNegativeNumber);
+  };
+  CLI::App* list = app.add_subcommand("list", "print the topics that have a writer, with their DDS type names");
+  common(list, false, false);
+  list->add_option("--seconds", o.seconds, "s to listen to discovery")->default_val(2)->check(CLI::PositiveNumber);
+  CLI::App* echo = app.add_subcommand("echo", "print each received sample of TOPIC on one line");
+  common(echo, true, false);
+  echo->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
+      ->default_val(10)
+      ->check(CLI::NonNegativeNumber);
+  CLI::App* hz = app.add_subcommand("hz", "print the received sample rate of each TOPIC");
+  common(hz, true, true);
+  hz->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
+      ->default_val(10)
+      ->check(CLI::NonNegativeNumber);
+  CLI::App* record = app.add_subcommand("record", "write the received samples of each TOPIC to CSV files");
+  record->footer(
+      "One file per topic: DIR/<topic with / as _>.csv (omniexec/state -> omniexec_state.csv). Columns:\n"
+      "source_timestamp_ns (the writer's dds_write, CLOCK_REALTIME), reception_ns (this reader's take,\n"
+      "CLOCK_REALTIME), then the sample's fields (tick, t, p_WB.x, ...; ROS 2 types: stamp_sec,\n"
+      "stamp_nanosec, frame_id, ...). Stops on SIGINT/SIGTERM, --seconds or --count; the files then\n"
+      "end with complete rows and the exit status is 0.\n"
+      "Example: omniexec-monitor record state rt/omniexec/pose --out rec/");
+  common(record, true, true);
+  record->add_option("--out", o.out, "output directory (created)")->required();
+  record->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
+  record->add_flag("-q,--quiet", o.quiet, "no summary lines");
+  CLI::App* latency = app.add_subcommand("latency", "per TOPIC: one-way latency min, p50, p99, max (us)");
+  latency->footer(
+      "Measures, per sample, this reader's CLOCK_REALTIME when it takes the sample (right after a waitset\n"
+      "wake-up) minus the sample's source timestamp (Cyclone sets it from the writer's CLOCK_REALTIME at\n"
+      "dds_write). So: the bridge writer thread's dds_write -> serialization -> loopback -> this\n"
+      "process's receive thread -> wake-up -> take. Not included: omniexec's queue between the tick and\n"
+      "its writer thread (up to its 0.5 ms idle sleep). Across hosts it also holds the clocks' offset.\n"
+      "Stops on SIGINT/SIGTERM, --seconds or --count, then prints the table.\n"
+      "Example: omniexec-monitor latency state rt/omniexec/pose --seconds 10");
+  common(latency, true, true);
+  latency->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
   }
-  if (cmd != "list" && cmd != "echo" && cmd != "hz") return usage();
-  if ((cmd == "echo" || cmd == "hz") && topic.empty()) return usage();
-  if (!topic.empty() && topic.find('/') == std::string::npos) topic = "omniexec/" + topic;
-  if (const char* env = std::getenv("CYCLONEDDS_URI"); env == nullptr || *env == '\0') {
-    const std::string def = omniexec::dds_default_config_path();
-    if (!def.empty()) setenv("CYCLONEDDS_URI", ("file://" + def).c_str(), 1);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  if (cmd == "echo" && o.topics.size() != 1) {
+    std::fprintf(stderr, "omniexec-monitor: echo reads one topic\n");
+    return 2;
   }
-  const dds_entity_t pp = dds_create_participant(domain, nullptr, nullptr);
-  if (pp < 0) {
-    std::fprintf(stderr, "omniexec-monitor: cannot create a participant: %s\n", dds_strretcode(pp));
-    return 1;
-  }
-  if (cmd == "list") {
-    for (const auto& [name, type] : discover(pp, seconds)) std::printf("%-28s %s\n", name.c_str(), type.c_str());
-    dds_delete(pp);
-    return 0;
-  }
-  const auto found = discover(pp, seconds, topic);
-  const auto it = found.find(topic);
-  if (it == found.end() || !types().count(it->second)) {
-    std::fprintf(stderr, "omniexec-monitor: no omniexec writer for topic %s seen in %g s\n", topic.c_str(), seconds);
-    dds_delete(pp);
-    return 1;
-  }
-  const TypeEntry& te = types().at(it->second);
-  const dds_entity_t tp = dds_create_topic(pp, te.desc, topic.c_str(), nullptr, nullptr);
-  dds_qos_t* q = dds_create_qos();
-  const bool events = it->second == "omniexec::dds::RunEvent";
-  dds_qset_reliability(q, events ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
-  if (events) dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  const dds_entity_t rd = dds_create_reader(pp, tp, q, nullptr);
-  dds_delete_qos(q);
-  alignas(8) unsigned char buf[512];
-  void* p = buf;
-  dds_sample_info_t info;
-  long n = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto end = t0 + std::chrono::duration<double>(seconds);
-  auto first = t0, last = t0;
-  while (std::chrono::steady_clock::now() < end && (count < 0 || n < count)) {
-    if (dds_take(rd, &p, &info, 1, 1) > 0) {
-      if (!info.valid_data) continue;
-      last = std::chrono::steady_clock::now();
-      if (n == 0) first = last;
-      ++n;
-      if (cmd == "echo") print_sample(te, it->second, buf);
-      continue;
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  if (cmd == "hz") {
-    const double span = std::chrono::duration<double>(last - first).count();
-    std::printf("%s: %ld samples, %.1f Hz\n", topic.c_str(), n, n > 1 && span > 0 ? (n - 1) / span : 0.0);
-  }
-  dds_delete(pp);
-  return 0;
+  return run(cmd, o);
 }
