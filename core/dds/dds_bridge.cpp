@@ -2,6 +2,8 @@
 #include "dds_bridge.hpp"
 
 #include <dds/dds.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <chrono>
 #include <cmath>
@@ -44,6 +46,31 @@ const dds_topic_descriptor_t* descriptor_for(SignalType type) {
     default: return nullptr;
   }
 }
+
+// While alive, the calling thread runs SCHED_OTHER (restored after), so the
+// threads created meanwhile (the writer thread, Cyclone's recv/tev/gc/dq
+// threads, which inherit the creator's policy) are not real-time: under a
+// SCHED_FIFO tick thread they would otherwise run at its priority and could
+// hold it off its CPU.
+class ScopedTimeshare {
+ public:
+  ScopedTimeshare() {
+    if (pthread_getschedparam(pthread_self(), &policy_, &param_) == 0 && policy_ != SCHED_OTHER) {
+      const sched_param other{};
+      changed_ = pthread_setschedparam(pthread_self(), SCHED_OTHER, &other) == 0;
+    }
+  }
+  ~ScopedTimeshare() {
+    if (changed_) pthread_setschedparam(pthread_self(), policy_, &param_);
+  }
+  ScopedTimeshare(const ScopedTimeshare&) = delete;
+  ScopedTimeshare& operator=(const ScopedTimeshare&) = delete;
+
+ private:
+  int policy_ = SCHED_OTHER;
+  sched_param param_{};
+  bool changed_ = false;
+};
 
 bool readable(const std::string& p) {
   std::error_code ec;
@@ -129,6 +156,7 @@ struct DdsBridge::Impl {
 
 DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::string& scenario_file)
     : impl_(std::make_unique<Impl>()) {
+  const ScopedTimeshare non_realtime;  // the threads created below are not real-time
   Impl& m = *impl_;
   const std::string where = config.where.empty() ? scenario_file : config.where;
   auto fail = [&](const std::string& at, const std::string& key, const std::string& msg) {
