@@ -44,6 +44,7 @@ struct Options {
   std::vector<std::string> topics;
   std::string out;       // record: directory
   bool quiet = false;
+  bool intervals = false;  // latency: also the median over 1 s intervals of p50 and p99 (ddsperf's basis)
 };
 
 std::string full_name(const std::string& t) { return t.find('/') == std::string::npos ? "omniexec/" + t : t; }
@@ -98,6 +99,7 @@ struct Sub {
   long n = 0;
   std::chrono::steady_clock::time_point first{}, last{};
   std::vector<std::int64_t> latency_ns;  // latency: reception - source timestamp
+  std::vector<std::int64_t> received_ns; // latency: reception time of each (for --intervals)
   std::FILE* csv = nullptr;              // record
   std::string path;
   std::string line;
@@ -107,6 +109,12 @@ std::string csv_file_name(const std::string& topic) {
   std::string s = topic;
   std::replace(s.begin(), s.end(), '/', '_');
   return s + ".csv";
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 double percentile_us(std::vector<std::int64_t>& v, double p) {
@@ -244,6 +252,7 @@ int run(const std::string& cmd, Options& o) {
             std::fputs(s->line.c_str(), s->csv);
           } else if (cmd == "latency") {
             s->latency_ns.push_back(received - info.source_timestamp);
+            s->received_ns.push_back(received);
           }
         }
         dds_return_loan(s->reader, &p, 1);
@@ -264,11 +273,29 @@ int run(const std::string& cmd, Options& o) {
     std::printf("# one-way latency, writer's dds_write (source timestamp) -> this reader's take, us\n");
     std::printf("%-26s %8s %9s %9s %9s %9s\n", "topic", "samples", "min", "p50", "p99", "max");
     for (auto& s : subs) {
-      auto& v = s->latency_ns;
+      std::vector<std::int64_t> v = s->latency_ns;  // a copy: sorting keeps received_ns in step
       const double mn = v.empty() ? 0 : static_cast<double>(*std::min_element(v.begin(), v.end())) * 1e-3;
       const double mx = v.empty() ? 0 : static_cast<double>(*std::max_element(v.begin(), v.end())) * 1e-3;
       const double p50 = percentile_us(v, 0.50), p99 = percentile_us(v, 0.99);
       std::printf("%-26s %8zu %9.1f %9.1f %9.1f %9.1f\n", s->topic.c_str(), v.size(), mn, p50, p99, mx);
+    }
+    // ddsperf prints p50/p99 per 1 s interval; the same basis for comparing.
+    for (auto& s : subs) {
+      if (!o.intervals || s->received_ns.empty()) continue;
+      std::vector<double> p50s, p99s;
+      const std::int64_t t0 = s->received_ns.front();
+      std::size_t i = 0;
+      while (i < s->received_ns.size()) {
+        const std::int64_t bucket = (s->received_ns[i] - t0) / 1000000000;
+        std::vector<std::int64_t> b;
+        for (; i < s->received_ns.size() && (s->received_ns[i] - t0) / 1000000000 == bucket; ++i) {
+          b.push_back(s->latency_ns[i]);
+        }
+        p50s.push_back(percentile_us(b, 0.50));
+        p99s.push_back(percentile_us(b, 0.99));
+      }
+      std::printf("# %s 1-s intervals: %zu, median p50 %.1f us, median p99 %.1f us\n", s->topic.c_str(),
+                  p50s.size(), median(p50s), median(p99s));
     }
   }
   return 0;
@@ -342,6 +369,9 @@ int main(int argc, char** argv) {
   latency->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
       ->default_val(0)
       ->check(CLI::NonNegativeNumber);
+  latency->add_flag("--intervals", o.intervals,
+                    "also print, per topic, the median over 1 s intervals of each interval's p50 and p99 (the "
+                    "basis of ddsperf's per-second report)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
