@@ -97,7 +97,11 @@ struct DdsBridge::Impl {
     std::unique_ptr<RowRing> ring;   // rows: tick, t, data...
     std::vector<double> row;         // writer thread's pop buffer
     std::vector<std::max_align_t> sample;  // writer thread's sample buffer
-    std::atomic<std::uint64_t> pushed{0}, dropped{0}, written{0}, errors{0};
+    // Tick-side counters (one writer: the tick; a plain load + store, no
+    // locked read-modify-write) on their own cache line, apart from the writer
+    // thread's: sharing one line cost a cache miss and a stall per topic and tick.
+    alignas(64) std::atomic<std::uint64_t> pushed{0}, dropped{0};
+    alignas(64) std::atomic<std::uint64_t> written{0}, errors{0};
     Ros2Mirror* ros2 = nullptr;      // dds.ros2: the topic's ROS 2 mirror (owned by Impl::ros2), or none
   };
   std::vector<std::unique_ptr<Topic>> topics;
@@ -290,7 +294,7 @@ void DdsBridge::on_tick(const TickInfo& info) noexcept {
     if (info.tick % topic.divisor != 0) continue;
     double* row = topic.ring->begin_push();
     if (row == nullptr) {
-      topic.dropped.fetch_add(1, std::memory_order_relaxed);
+      topic.dropped.store(topic.dropped.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       continue;
     }
     row[0] = static_cast<double>(info.tick);
@@ -303,7 +307,7 @@ void DdsBridge::on_tick(const TickInfo& info) noexcept {
       row[4] = static_cast<double>(info.deadline_misses);
     }
     topic.ring->commit_push();
-    topic.pushed.fetch_add(1, std::memory_order_relaxed);
+    topic.pushed.store(topic.pushed.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
 }
 

@@ -23,7 +23,12 @@ std::size_t RowRing::size() const noexcept {
 
 double* RowRing::begin_push() noexcept {
   const std::uint64_t head = head_.load(std::memory_order_relaxed);
-  if (head - tail_.load(std::memory_order_acquire) >= capacity_) return nullptr;
+  // tail_ only grows, so a stale copy can only make the ring look fuller than
+  // it is: read the consumer's cache line only when the copy says full.
+  if (head - tail_seen_ >= capacity_) {
+    tail_seen_ = tail_.load(std::memory_order_acquire);
+    if (head - tail_seen_ >= capacity_) return nullptr;
+  }
   return data_.data() + (head % capacity_) * width_;
 }
 

@@ -34,6 +34,7 @@ class RowRing {
   std::size_t capacity_;
   std::vector<double> data_;
   alignas(64) std::atomic<std::uint64_t> head_{0};  // next write (producer)
+  std::uint64_t tail_seen_ = 0;  // producer only: the last tail_ it read (re-read only when the ring looks full)
   alignas(64) std::atomic<std::uint64_t> tail_{0};  // next read (consumer)
 };
 
