@@ -62,7 +62,8 @@ if(TARGET omniexec_dds)
   # ROS 2 compatibility (dds.ros2): a reader with its own IDL copy of the ROS 2 types.
   idlc_generate(TARGET dds_ros2_reader_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/dds_ros2_reader.idl)
   omniexec_core_test(dds_ros2_test SOURCES dds_ros2_test.cpp LABELS "dds")
-  target_link_libraries(dds_ros2_test PRIVATE omniexec_dds omniexec_dds_types dds_ros2_reader_types CycloneDDS::ddsc)
+  target_link_libraries(dds_ros2_test PRIVATE omniexec_dds omniexec_dds_types dds_ros2_reader_types CycloneDDS::ddsc
+    omniexec_alloc_counter)
   add_dependencies(dds_ros2_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
   # omniexec-monitor record/latency/errors/help against real runs.
   omniexec_core_test(dds_monitor_test SOURCES dds_monitor_test.cpp LABELS "dds")

@@ -5,13 +5,20 @@
 // that the real omniexec binary (a child process) publishes on loopback; the
 // DDS topic and type names seen in discovery are exactly ROS 2's; the values
 // match log.csv at the same tick (pose verbatim, twist rotated into B); the
-// Joy mapping of the sticks signal; refusals.
+// Joy mapping of the sticks signal; refusals. With the mirrors on, the tick side
+// still does not allocate, and none of the bridge's threads (its writer thread,
+// Cyclone's) is real-time when the tick thread is.
 #include <dds/dds.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <string>
@@ -24,6 +31,7 @@
 #include "ros2_topics.hpp"
 #include "scenario.hpp"
 #include "support.hpp"
+#include "support/alloc_counter.hpp"
 
 namespace omniexec {
 namespace {
@@ -191,7 +199,12 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
   const auto out = test::temp_dir("dds_ros2_run");
   const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", out.string(),
                                 "--set", "dds.ros2=true", "--set", "dds.domain=" + std::to_string(kDomain),
-                                "--set", "dds.wait_for_readers=1", "--set", "record.rate=1000", "--set",
+                                "--set", "dds.wait_for_readers=1", "--set", "record.rate=1000",
+                                // Paced at 5x real time (20 s in 4 s): in simulated time the writer
+                                // thread bursts at 20x, and a keep-last-10 reliable writer then loses
+                                // samples to a reader that a loaded machine holds off.
+                                "--set", "clock=scaled", "--set", "realtime.scale=5", "--set",
+                                "realtime.lock_memory=false", "--set",
                                 "dds.topics={state: {rate: 1000}, reference: {rate: 100}, wrench_est: {rate: 100}}"},
                                "dds");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
@@ -262,12 +275,13 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
   });
   std::printf("received: pose %zu/20001, twist %zu/20001, reference %zu/2001, wrench_est %zu/2001\n", poses.size(),
               twists.size(), refs.size(), wrenches.size());
-  // Reliable on loopback with a keep-all reader: all, or nearly all, arrive.
-  EXPECT_GT(poses.size(), 20001u / 2);
+  // Reliable but keep-last 10 (ROS 2's default): on loopback most arrive; a
+  // reader held off for more than 10 samples loses the oldest.
+  EXPECT_GT(poses.size(), 20001u / 4);
   EXPECT_LE(poses.size(), 20001u);
-  EXPECT_GT(twists.size(), 20001u / 2);
-  EXPECT_GT(refs.size(), 2001u / 2);
-  EXPECT_GT(wrenches.size(), 2001u / 2);
+  EXPECT_GT(twists.size(), 20001u / 4);
+  EXPECT_GT(refs.size(), 2001u / 4);
+  EXPECT_GT(wrenches.size(), 2001u / 4);
 
   // Stamps are simulated time on the topic's ticks: t_k = k / 1000 s.
   auto tick_of = [](std::int64_t ns) {
@@ -382,6 +396,85 @@ TEST(DdsRos2, SticksMapToJoy) {
   EXPECT_EQ(st[0].pushed, 2u);
   EXPECT_EQ(st[0].written, 2u);
   dds_delete(pp);
+}
+
+TEST(DdsRos2, TickSideDoesNotAllocateWithTheMirrors) {
+  use_loopback();
+  PluginLoader loader;
+  Scenario sc = load_scenario(test::source_path("scenarios/hover_step.yaml"),
+                              {"dds.ros2=true", "dds.domain=" + std::to_string(kDomain + 3),
+                               "dds.topics={state: {rate: 1000}, reference: {rate: 1000}, wrench_est: {rate: 1000}}"});
+  Executive exec(sc, loader);
+  const auto dir = test::temp_dir("dds_ros2_alloc");
+  exec.start((dir / "log.csv").string());
+  DdsBridge bridge(exec, sc.dds, sc.file);
+  exec.set_tick_observer(&bridge);
+  for (int i = 0; i < 100; ++i) exec.tick();
+  test::g_allocations = 0;
+  test::t_counting = true;
+  int done = 0;
+  for (; done < 3000; ++done) {
+    if (!exec.tick()) break;
+  }
+  test::t_counting = false;
+  EXPECT_EQ(done, 3000);
+  EXPECT_EQ(test::g_allocations.load(), 0) << "allocations on the tick path with the ROS 2 mirrors over 3000 ticks";
+  exec.set_tick_observer(nullptr);
+  exec.finish();
+  bridge.close();
+  std::map<std::string, std::uint64_t> written, pushed;
+  for (const auto& st : bridge.stats()) {
+    EXPECT_EQ(st.write_errors, 0u) << st.topic;
+    written[st.topic] = st.written;
+    pushed[st.topic] = st.pushed;
+  }
+  // Each mirror wrote one sample per row its native topic wrote.
+  EXPECT_EQ(written.at("rt/omniexec/pose"), written.at("omniexec/state"));
+  EXPECT_EQ(written.at("rt/omniexec/twist"), written.at("omniexec/state"));
+  EXPECT_EQ(written.at("rt/omniexec/reference"), written.at("omniexec/reference"));
+  EXPECT_EQ(written.at("rt/omniexec/wrench_est"), written.at("omniexec/wrench_est"));
+  EXPECT_EQ(written.at("omniexec/state"), pushed.at("omniexec/state"));
+  EXPECT_GE(pushed.at("omniexec/state"), 3100u);  // ticks 0..3099 at least
+}
+
+// The scheduling class of every thread of this process, by thread id.
+std::map<long, int> thread_policies() {
+  std::map<long, int> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    const long tid = std::stol(e.path().filename().string());
+    out[tid] = sched_getscheduler(static_cast<pid_t>(tid));
+  }
+  return out;
+}
+
+TEST(DdsBridgeThreads, AreNotRealtimeUnderASchedFifoTickThread) {
+  use_loopback();
+  // The test thread plays the tick thread, as Executive::start does in a realtime run.
+  sched_param sp{};
+  sp.sched_priority = 10;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) GTEST_SKIP() << "SCHED_FIFO not permitted here";
+  const long self = syscall(SYS_gettid);
+  {
+    PluginLoader loader;
+    Scenario sc = load_scenario(test::source_path("scenarios/hover_step.yaml"),
+                                {"dds.ros2=true", "dds.domain=" + std::to_string(kDomain + 4)});
+    Executive exec(sc, loader);
+    exec.start("");
+    const auto before = thread_policies();  // only the bridge's threads are looked at
+    DdsBridge bridge(exec, sc.dds, sc.file);
+    EXPECT_EQ(sched_getscheduler(0), SCHED_FIFO) << "the creating thread's policy is restored";
+    int created = 0;
+    for (const auto& [tid, policy] : thread_policies()) {
+      if (tid == self || before.count(tid)) continue;
+      ++created;
+      EXPECT_EQ(policy, SCHED_OTHER) << "thread " << tid << " created by the bridge";
+    }
+    EXPECT_GE(created, 2) << "the writer thread and Cyclone's threads";
+    exec.finish();
+    bridge.close();
+  }
+  sp.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
 }
 
 TEST(DdsRos2, Refusals) {
