@@ -19,6 +19,7 @@
 
 #include "dds_bridge.hpp"
 #include "support.hpp"
+#include "support/dds_isolation.hpp"
 
 extern char** environ;
 
@@ -27,7 +28,7 @@ namespace {
 
 constexpr int kDomain = 71;  // apart from dds_test (41..) and dds_ros2_test (61..)
 
-void use_loopback() { setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1); }
+void use_loopback() { test::use_isolated_loopback(); }
 std::string monitor_binary() { return std::string(OMNIEXEC_BINARY_DIR) + "/bin/omniexec-monitor"; }
 
 // omniexec-monitor as a child process, stdout and stderr to files.

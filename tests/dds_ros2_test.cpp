@@ -31,6 +31,7 @@
 #include "ros2_topics.hpp"
 #include "scenario.hpp"
 #include "support.hpp"
+#include "support/dds_isolation.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace omniexec {
@@ -39,7 +40,7 @@ namespace {
 constexpr int kDomain = 61;  // apart from dds_test's 41..44
 constexpr double kTol = 1e-12;
 
-void use_loopback() { setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1); }
+void use_loopback() { test::use_isolated_loopback(); }
 
 // A reader with ROS 2's default subscription QoS except the history (keep-all,
 // to count): reliable, volatile.

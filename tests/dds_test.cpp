@@ -17,6 +17,7 @@
 #include "executive.hpp"
 #include "omniexec_signals.h"
 #include "support.hpp"
+#include "support/dds_isolation.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -30,7 +31,7 @@ constexpr int kDomain = 41;  // not 0: keep clear of anything else on this host
 constexpr double kTol = 1e-9;
 
 // Every process in this test (and the child omniexec) binds to loopback.
-void use_loopback() { setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1); }
+void use_loopback() { test::use_isolated_loopback(); }
 
 template <class Sample>
 struct Reader {

@@ -1,0 +1,26 @@
+// Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
+// For the DDS tests: every process of one test program (the test and the
+// omniexec / omniexec-monitor children, which inherit the environment) binds
+// to loopback (core/dds/loopback.xml) and discovers only the others of the
+// same test process: a Cyclone discovery tag made of this process's id keeps
+// concurrent runs of the same tests apart (ctest -j, other worktrees on a
+// shared machine), even on the same domain id. Without it a reader counted
+// another run's samples (dds_test: "state 29696/20001").
+#pragma once
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "dds_bridge.hpp"
+
+namespace omniexec::test {
+
+inline void use_isolated_loopback() {
+  const std::string uri = "file://" + dds_default_config_path() + ",<Discovery><Tag>omniexec-test-" +
+                          std::to_string(::getpid()) + "</Tag></Discovery>";
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+}
+
+}  // namespace omniexec::test
