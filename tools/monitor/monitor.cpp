@@ -331,16 +331,16 @@ int main(int argc, char** argv) {
   };
   CLI::App* list = app.add_subcommand("list", "print the topics that have a writer, with their DDS type names");
   common(list, false, false);
-  list->add_option("--seconds", o.seconds, "s to listen to discovery")->default_val(2)->check(CLI::PositiveNumber);
+  // --seconds: one variable for every command, so no default_val (CLI11 would
+  // assign the last one declared); run() applies each command's default.
+  list->add_option("--seconds", o.seconds, "s to listen to discovery (default 2)")->check(CLI::PositiveNumber);
   CLI::App* echo = app.add_subcommand("echo", "print each received sample of TOPIC on one line");
   common(echo, true, false);
-  echo->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
-      ->default_val(10)
+  echo->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count; default 10)")
       ->check(CLI::NonNegativeNumber);
   CLI::App* hz = app.add_subcommand("hz", "print the received sample rate of each TOPIC");
   common(hz, true, true);
-  hz->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
-      ->default_val(10)
+  hz->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count; default 10)")
       ->check(CLI::NonNegativeNumber);
   CLI::App* record = app.add_subcommand("record", "write the received samples of each TOPIC to CSV files");
   record->footer(
@@ -352,8 +352,7 @@ int main(int argc, char** argv) {
       "Example: omniexec-monitor record state rt/omniexec/pose --out rec/");
   common(record, true, true);
   record->add_option("--out", o.out, "output directory (created)")->required();
-  record->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
-      ->default_val(0)
+  record->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count; default 0)")
       ->check(CLI::NonNegativeNumber);
   record->add_flag("-q,--quiet", o.quiet, "no summary lines");
   CLI::App* latency = app.add_subcommand("latency", "per TOPIC: one-way latency min, p50, p99, max (us)");
@@ -366,8 +365,7 @@ int main(int argc, char** argv) {
       "Stops on SIGINT/SIGTERM, --seconds or --count, then prints the table.\n"
       "Example: omniexec-monitor latency state rt/omniexec/pose --seconds 10");
   common(latency, true, true);
-  latency->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count)")
-      ->default_val(0)
+  latency->add_option("--seconds", o.seconds, "s to receive after discovery (0 = until SIGINT or --count; default 0)")
       ->check(CLI::NonNegativeNumber);
   latency->add_flag("--intervals", o.intervals,
                     "also print, per topic, the median over 1 s intervals of each interval's p50 and p99 (the "
