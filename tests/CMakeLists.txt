@@ -45,6 +45,14 @@ if(OMNIEXEC_BUILD_BENCHMARKS)
   target_link_libraries(scheduler_bench PRIVATE omniexec_internal benchmark::benchmark)
   target_compile_definitions(scheduler_bench PRIVATE OMNIEXEC_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins")
   add_dependencies(scheduler_bench omniexec_test_plugins)
+  if(TARGET omniexec_dds)
+    # DdsBridge::on_tick per tick at 1 kHz, native topics and ROS 2 mirrors (numbers only).
+    add_executable(dds_tick_bench bench/dds_tick_bench.cpp)
+    target_link_libraries(dds_tick_bench PRIVATE omniexec_internal omniexec_dds)
+    target_compile_definitions(dds_tick_bench PRIVATE OMNIEXEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(dds_tick_bench omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
+      omniexec_plugin_omni_static)
+  endif()
 endif()
 omniexec_core_test(realtime_test SOURCES realtime_test.cpp LABELS "realtime")
 add_subdirectory(out_of_tree)
@@ -63,7 +71,20 @@ if(TARGET omniexec_dds)
     omniexec_plugin_omni_static)
   # Not at the same time as the bridge's tests: a real-time executive beside
   # dds_test's as-fast-as-possible best-effort run costs that one samples.
-  set_tests_properties(dds_test remote_joystick_test PROPERTIES RESOURCE_LOCK cyclone_dds_processes)
+  # ROS 2 compatibility (dds.ros2): a reader with its own IDL copy of the ROS 2 types.
+  idlc_generate(TARGET dds_ros2_reader_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/dds_ros2_reader.idl)
+  omniexec_core_test(dds_ros2_test SOURCES dds_ros2_test.cpp LABELS "dds")
+  target_link_libraries(dds_ros2_test PRIVATE omniexec_dds omniexec_dds_types dds_ros2_reader_types CycloneDDS::ddsc
+    omniexec_alloc_counter)
+  add_dependencies(dds_ros2_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
+  # omniexec-monitor record/latency/errors/help against real runs.
+  omniexec_core_test(dds_monitor_test SOURCES dds_monitor_test.cpp LABELS "dds")
+  target_link_libraries(dds_monitor_test PRIVATE omniexec_dds)
+  add_dependencies(dds_monitor_test omniexec-monitor omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance omniexec_plugin_omni_static)
+  # One DDS test at a time: a real-time executive beside dds_test's
+  # as-fast-as-possible best-effort run costs that one samples.
+  set_tests_properties(dds_test remote_joystick_test dds_ros2_test dds_monitor_test
+    PROPERTIES RESOURCE_LOCK cyclone_dds_processes)
 endif()
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)

@@ -3,6 +3,8 @@
 
 #include <dds/dds.h>
 #include <time.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +16,7 @@
 
 #include "omniexec_signals.h"
 #include "recorder.hpp"
+#include "ros2_topics.hpp"
 #include "timing.hpp"
 
 namespace omniexec {
@@ -66,6 +69,30 @@ std::int64_t realtime_ns() {
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
+// While alive, the calling thread runs SCHED_OTHER (restored after), so the
+// threads created meanwhile (the writer thread, Cyclone's recv/tev/gc/dq
+// threads, which inherit the creator's policy) are not real-time: under a
+// SCHED_FIFO tick thread they would otherwise run at its priority and could
+// hold it off its CPU.
+class ScopedTimeshare {
+ public:
+  ScopedTimeshare() {
+    if (pthread_getschedparam(pthread_self(), &policy_, &param_) == 0 && policy_ != SCHED_OTHER) {
+      const sched_param other{};
+      changed_ = pthread_setschedparam(pthread_self(), SCHED_OTHER, &other) == 0;
+    }
+  }
+  ~ScopedTimeshare() {
+    if (changed_) pthread_setschedparam(pthread_self(), policy_, &param_);
+  }
+  ScopedTimeshare(const ScopedTimeshare&) = delete;
+  ScopedTimeshare& operator=(const ScopedTimeshare&) = delete;
+
+ private:
+  int policy_ = SCHED_OTHER;
+  sched_param param_{};
+  bool changed_ = false;
+};
 
 bool readable(const std::string& p) {
   std::error_code ec;
@@ -94,9 +121,15 @@ struct DdsBridge::Impl {
     std::unique_ptr<RowRing> ring;   // rows: tick, t, data...
     std::vector<double> row;         // writer thread's pop buffer
     std::vector<std::max_align_t> sample;  // writer thread's sample buffer
-    std::atomic<std::uint64_t> pushed{0}, dropped{0}, written{0}, errors{0};
+    // Tick-side counters (one writer: the tick; a plain load + store, no
+    // locked read-modify-write) on their own cache line, apart from the writer
+    // thread's: sharing one line cost a cache miss and a stall per topic and tick.
+    alignas(64) std::atomic<std::uint64_t> pushed{0}, dropped{0};
+    alignas(64) std::atomic<std::uint64_t> written{0}, errors{0};
+    Ros2Mirror* ros2 = nullptr;      // dds.ros2: the topic's ROS 2 mirror (owned by Impl::ros2), or none
   };
   std::vector<std::unique_ptr<Topic>> topics;
+  std::unique_ptr<Ros2Topics> ros2;  // dds.ros2 (ros2_topics.hpp), or null
   Topic events;
   dds_entity_t participant = 0;
   std::thread thread;
@@ -125,6 +158,7 @@ struct DdsBridge::Impl {
       }
       if (dds_write(tp.writer, bytes) < 0) tp.errors.fetch_add(1, std::memory_order_relaxed);
       else tp.written.fetch_add(1, std::memory_order_relaxed);
+      if (tp.ros2 != nullptr) tp.ros2->write(tp.row.data());  // same row, ROS 2 types
       ++n;
     }
     return n;
@@ -156,6 +190,7 @@ struct DdsBridge::Impl {
 
 DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::string& scenario_file)
     : impl_(std::make_unique<Impl>()) {
+  const ScopedTimeshare non_realtime;  // the threads created below are not real-time
   Impl& m = *impl_;
   const std::string where = config.where.empty() ? scenario_file : config.where;
   auto fail = [&](const std::string& at, const std::string& key, const std::string& msg) {
@@ -244,6 +279,22 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   }
   dds_delete_qos(data_qos);
 
+  // dds.ros2: ROS 2 mirrors of the topics that have a ROS 2 mapping.
+  if (config.ros2) {
+    try {
+      m.ros2 = std::make_unique<Ros2Topics>(m.participant);
+      for (auto& tp : m.topics) {
+        SignalType ty{};
+        if (tp->source != nullptr && exec.signal_type(tp->signal, ty)) {
+          tp->ros2 = m.ros2->add(tp->name.substr(std::strlen("omniexec/")), ty, where);
+        }
+      }
+    } catch (...) {
+      dds_delete(m.participant);
+      throw;
+    }
+  }
+
   // Run events: reliable, transient-local, keep-last 16, so a reader that
   // joins after the start still receives it.
   dds_qos_t* ev_qos = dds_create_qos();
@@ -275,7 +326,7 @@ void DdsBridge::on_tick(const TickInfo& info) noexcept {
     if (info.tick % topic.divisor != 0) continue;
     double* row = topic.ring->begin_push();
     if (row == nullptr) {
-      topic.dropped.fetch_add(1, std::memory_order_relaxed);
+      topic.dropped.store(topic.dropped.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       continue;
     }
     row[0] = static_cast<double>(info.tick);
@@ -288,7 +339,7 @@ void DdsBridge::on_tick(const TickInfo& info) noexcept {
       row[4] = static_cast<double>(info.deadline_misses);
     }
     topic.ring->commit_push();
-    topic.pushed.fetch_add(1, std::memory_order_relaxed);
+    topic.pushed.store(topic.pushed.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
 }
 
@@ -310,6 +361,7 @@ bool DdsBridge::wait_for_readers(int readers, double timeout_s) const {
     };
     for (const auto& tp : impl_->topics) all = all && matched(tp->writer);
     all = all && matched(impl_->events.writer);
+    if (impl_->ros2) all = all && impl_->ros2->matched(readers);
     if (all) return true;
     if (std::chrono::steady_clock::now() > deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -337,6 +389,9 @@ std::vector<DdsTopicStats> DdsBridge::stats() const {
   };
   for (const auto& tp : impl_->topics) add(*tp);
   add(impl_->events);
+  if (impl_->ros2) {
+    for (auto& s : impl_->ros2->stats()) out.push_back(std::move(s));
+  }
   return out;
 }
 
