@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "dds_bridge.hpp"
+#include "support/dds_event_reader.hpp"
 #include "executive.hpp"
 #include "omniexec_signals.h"
 #include "support.hpp"
@@ -101,31 +102,12 @@ struct Child {
   std::string output() const { return test::read_file(out) + test::read_file(err); }
 };
 
-struct Events {
-  dds_entity_t pp = 0, reader = 0;
+struct Events : test::DdsEventReader {
   std::vector<omniexec_dds_RunEvent> seen;
-  explicit Events(int domain) {
-    pp = dds_create_participant(domain, nullptr, nullptr);
-    EXPECT_GT(pp, 0);
-    const dds_entity_t t = dds_create_topic(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", nullptr, nullptr);
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-    reader = dds_create_reader(pp, t, q, nullptr);
-    dds_delete_qos(q);
-  }
-  ~Events() { dds_delete(pp); }
+  explicit Events(int domain) : DdsEventReader(domain) { EXPECT_GT(pp, 0); }
   // The joystick events only (the bridge's start/stop share the topic).
   std::vector<omniexec_dds_RunEvent> joystick() {
-    omniexec_dds_RunEvent buf[8];
-    void* ptrs[8];
-    dds_sample_info_t info[8];
-    for (int i = 0; i < 8; ++i) ptrs[i] = &buf[i];
-    for (dds_return_t n; (n = dds_take(reader, ptrs, info, 8, 8)) > 0;) {
-      for (int i = 0; i < n; ++i)
-        if (info[i].valid_data) seen.push_back(buf[i]);
-    }
+    take(seen);
     std::vector<omniexec_dds_RunEvent> out;
     for (const auto& e : seen)
       if (e.kind == omniexec_dds_kEventJoystickFailsafe || e.kind == omniexec_dds_kEventJoystickResume)

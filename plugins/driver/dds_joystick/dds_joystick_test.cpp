@@ -24,6 +24,7 @@
 #include "omniexec/testing.hpp"
 #include "omniexec_signals.h"
 #include "support/alloc_counter.hpp"
+#include "support/dds_event_reader.hpp"
 
 namespace omniexec {
 namespace {
@@ -130,30 +131,7 @@ bool failsafe_output(const Sticks& s) {
   return std::memcmp(&s, &zero, sizeof s) == 0;
 }
 
-struct EventReader {
-  dds_entity_t pp = 0, reader = 0;
-  explicit EventReader(int domain) {
-    pp = dds_create_participant(domain, nullptr, nullptr);
-    const dds_entity_t t = dds_create_topic(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", nullptr, nullptr);
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-    reader = dds_create_reader(pp, t, q, nullptr);
-    dds_delete_qos(q);
-  }
-  ~EventReader() { dds_delete(pp); }
-  void take(std::vector<omniexec_dds_RunEvent>& into) {
-    omniexec_dds_RunEvent buf[8];
-    void* ptrs[8];
-    dds_sample_info_t info[8];
-    for (int i = 0; i < 8; ++i) ptrs[i] = &buf[i];
-    for (dds_return_t n; (n = dds_take(reader, ptrs, info, 8, 8)) > 0;) {
-      for (int i = 0; i < n; ++i)
-        if (info[i].valid_data) into.push_back(buf[i]);
-    }
-  }
-};
+using EventReader = test::DdsEventReader;
 
 TEST(DdsJoystick, DescribesItsPortsAndDefaults) {
   use_loopback();
