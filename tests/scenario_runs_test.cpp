@@ -115,7 +115,11 @@ TEST(ScenarioRuns, WallPushPassesOnSimbody) {
   // Simbody's temporaries (2 per realisation, one realisation per tick)
   // came from the plant's scratch arena instead of the heap.
   const auto ticks = run.summary["ticks"].as<std::uint64_t>();
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's operator new replaces libomniexec's counting one
   EXPECT_EQ(run.summary["tick_allocations"]["scratch"].as<std::uint64_t>(), 2 * (ticks - 1));
+#else
+  (void)ticks;
+#endif
 }
 
 TEST(ScenarioRuns, WallPushIsDeterministic) {

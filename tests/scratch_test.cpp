@@ -18,6 +18,14 @@
 namespace omniexec {
 namespace {
 
+// Under AddressSanitizer its runtime's operator new takes precedence over
+// libomniexec's, so nothing is routed (omniexec/scratch.hpp says so).
+#if defined(__SANITIZE_ADDRESS__)
+#define SKIP_UNDER_ASAN() GTEST_SKIP() << "ASan's operator new replaces libomniexec's"
+#else
+#define SKIP_UNDER_ASAN() (void)0
+#endif
+
 // Escapes through a volatile global so the compiler keeps the new/delete.
 int* volatile g_sink = nullptr;
 
@@ -27,6 +35,7 @@ int* make_int(int v) {
 }
 
 TEST(Scratch, ScopeServesNewFromTheArenaAndOnlyInside) {
+  SKIP_UNDER_ASAN();
   ScratchArena arena(4096);
   int* outside = make_int(1);
   EXPECT_FALSE(ScratchArena::owns_any(outside));
@@ -56,6 +65,7 @@ TEST(Scratch, ScopeServesNewFromTheArenaAndOnlyInside) {
 }
 
 TEST(Scratch, ArenaRewindsWhenEveryBlockIsFree) {
+  SKIP_UNDER_ASAN();
   ScratchArena arena(1024);
   void* first = nullptr;
   for (int round = 0; round < 1000; ++round) {  // far more than 1024 bytes in all
@@ -73,6 +83,7 @@ TEST(Scratch, ArenaRewindsWhenEveryBlockIsFree) {
 }
 
 TEST(Scratch, BlockAliveAtScopeEndIsNeverHandedOutTwice) {
+  SKIP_UNDER_ASAN();
   ScratchArena arena(1024);
   int* survivor = nullptr;
   {
@@ -99,6 +110,7 @@ TEST(Scratch, BlockAliveAtScopeEndIsNeverHandedOutTwice) {
 }
 
 TEST(Scratch, WhatDoesNotFitGoesToTheHeapAndIsCounted) {
+  SKIP_UNDER_ASAN();
   ScratchArena arena(256);
   const ThreadAllocationCounts c0 = thread_allocation_counts();
   {
@@ -116,6 +128,7 @@ TEST(Scratch, WhatDoesNotFitGoesToTheHeapAndIsCounted) {
 }
 
 TEST(Scratch, AlignmentUpTo64FromTheArenaLargerFromTheHeap) {
+  SKIP_UNDER_ASAN();
   struct alignas(64) Line {
     double v[8];
   };
@@ -137,6 +150,7 @@ TEST(Scratch, AlignmentUpTo64FromTheArenaLargerFromTheHeap) {
 }
 
 TEST(Scratch, DeleteFromAnotherThreadIsCounted) {
+  SKIP_UNDER_ASAN();
   ScratchArena arena(1024);
   int* p = nullptr;
   {
@@ -153,6 +167,7 @@ TEST(Scratch, DeleteFromAnotherThreadIsCounted) {
 }
 
 TEST(Scratch, ScopesNestAndRestore) {
+  SKIP_UNDER_ASAN();
   ScratchArena outer(1024), inner(1024);
   ScratchScope a(outer);
   int* x = make_int(1);
@@ -170,6 +185,7 @@ TEST(Scratch, ScopesNestAndRestore) {
 }
 
 TEST(Scratch, BlocksOutliveTheirArena) {
+  SKIP_UNDER_ASAN();
   auto arena = std::make_unique<ScratchArena>(1024);
   std::string* s = nullptr;
   {
@@ -184,6 +200,7 @@ TEST(Scratch, BlocksOutliveTheirArena) {
 }
 
 TEST(Scratch, RefusesZeroBytesAndTooManyArenas) {
+  SKIP_UNDER_ASAN();
   EXPECT_THROW(ScratchArena(0), std::invalid_argument);
   std::vector<std::unique_ptr<ScratchArena>> many;
   try {
