@@ -49,6 +49,11 @@ if(OMNIEXEC_BUILD_TESTS)
   add_library(omniexec_alloc_counter OBJECT tests/support/alloc_counter.cpp)
   target_include_directories(omniexec_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(omniexec_alloc_counter PUBLIC omniexec_core)  # omniexec/scratch.hpp
+  # Export the program's operator new/delete (every form), so that all of
+  # them, not only those some library happens to reference, replace the
+  # standard ones for every library: otherwise a library's nothrow new could
+  # bind elsewhere than its delete.
+  target_link_options(omniexec_alloc_counter INTERFACE -rdynamic)
 endif()
 
 add_subdirectory(core)

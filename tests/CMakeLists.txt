@@ -1,7 +1,7 @@
 # Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 # Cross-cutting tests: the core's units, the loader with deliberately broken
 # plugins, scenario runs, determinism, faults, allocations on the tick path.
-omniexec_add_test(expr_test SOURCES expr_test.cpp LIBS omniexec_internal LABELS unit)
+omniexec_add_test(expr_test SOURCES expr_test.cpp LIBS omniexec_internal omniexec_alloc_counter LABELS unit)
 add_subdirectory(plugins)
 set(OMNIEXEC_TEST_ENV "OMNIEXEC_PLUGIN_PATH=${PROJECT_BINARY_DIR}/tests/plugins")
 function(omniexec_core_test name)

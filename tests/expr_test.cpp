@@ -15,18 +15,11 @@
 
 #include "omniexec/signals.hpp"
 
-// Counts heap allocations, to check that evaluate() makes none.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// Out of line, so that GCC does not pair the inlined free() with operator new.
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Heap allocations, counted by the shared counting allocator
+// (tests/support/alloc_counter), to check that evaluate() makes none.
+#include "support/alloc_counter.hpp"
+using omniexec::test::g_allocations;
+using omniexec::test::t_counting;
 
 namespace omniexec {
 namespace {
@@ -301,6 +294,7 @@ TEST_F(ExprTest, EvaluateReadsCurrentValues) {
 TEST_F(ExprTest, EvaluateDoesNotAllocate) {
   bind_quat("q1", axis_angle(0, 0, 1, 0.5));
   bind_quat("q2", axis_angle(1, 0, 0, 0.5));
+  t_counting = true;
   const long at_start = g_allocations.load();
   const Expression e = compile(
       "norm(abs(a - b) / 2) + dot(min(a, b), max(a, b)) + wrap(yaw(q1) - roll(q2)) "
@@ -311,6 +305,7 @@ TEST_F(ExprTest, EvaluateDoesNotAllocate) {
   const long before = g_allocations.load();
   for (int i = 0; i < 1000; ++i) EXPECT_EQ(e.evaluate(), first);
   EXPECT_EQ(g_allocations.load(), before);
+  t_counting = false;
 }
 
 TEST_F(ExprTest, EmptyExpressionAndNoResolver) {

@@ -150,11 +150,13 @@ TEST(Realtime, RefusedSchedFifoIsReportedAndRunsOn) {
   EXPECT_NE(r.err.find("omniexec: realtime: SCHED_FIFO priority 10 refused (EPERM: Operation not permitted; "
                        "needs CAP_SYS_NICE or RLIMIT_RTPRIO >= 10, RLIMIT_RTPRIO is 0): the tick thread stays SCHED_OTHER"),
             std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("omniexec: realtime: mlockall refused"), std::string::npos) << r.err;
   const YAML::Node j = YAML::LoadFile((dir / "out" / "summary.json").string());
   EXPECT_FALSE(j["realtime"]["sched_fifo"].as<bool>());
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's mlockall interceptor does nothing and succeeds
+  EXPECT_NE(r.err.find("omniexec: realtime: mlockall refused"), std::string::npos) << r.err;
   EXPECT_FALSE(j["realtime"]["memory_locked"].as<bool>());
   EXPECT_EQ(j["realtime"]["refusals"].size(), 2u);
+#endif
   EXPECT_EQ(j["ticks"].as<int>(), 3);
 }
 

@@ -11,10 +11,13 @@ set_target_properties(omniexec_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE O
 add_library(omniexec_dds SHARED dds_bridge.cpp ros2_topics.cpp)
 target_include_directories(omniexec_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(omniexec_dds PUBLIC omniexec_internal CycloneDDS::ddsc PRIVATE omniexec_dds_types omniexec_ros2_types)
-# Keep the generated ROS 2 descriptors private to the library, so a program
-# with its own IDL-compiled copy of the ROS 2 types (tests/dds_ros2_test.cpp)
-# uses its copy.
-target_link_options(omniexec_dds PRIVATE "LINKER:--exclude-libs,libomniexec_ros2_types.a")
+# Keep the generated type descriptors private to the library (idlc's
+# sources are compiled into each consumer, C symbols hidden here): a program
+# with its own IDL-compiled copy of the types (tests/dds_ros2_test.cpp, every
+# program linking omniexec_dds_types) uses its copy, and no global is defined
+# with default visibility in two modules of one process (AddressSanitizer
+# reports that as an ODR violation).
+set_target_properties(omniexec_dds PROPERTIES C_VISIBILITY_PRESET hidden)
 target_compile_definitions(omniexec_dds PRIVATE
   OMNIEXEC_DDS_LOOPBACK_XML="${CMAKE_CURRENT_SOURCE_DIR}/loopback.xml"
   OMNIEXEC_DDS_INSTALLED_XML="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/omniexec/dds/loopback.xml")

@@ -81,7 +81,7 @@ constinit OMNIEXEC_TLS ScratchArena* t_scope = nullptr;
 constinit OMNIEXEC_TLS std::uint64_t t_heap = 0;
 constinit OMNIEXEC_TLS std::uint64_t t_scratch = 0;
 
-void* heap_allocate(std::size_t n) {
+[[maybe_unused]] void* heap_allocate(std::size_t n) {
   if (n == 0) n = 1;
   for (;;) {
     if (void* p = std::malloc(n)) return p;
@@ -91,7 +91,7 @@ void* heap_allocate(std::size_t n) {
   }
 }
 
-void* heap_allocate_aligned(std::size_t n, std::size_t align) {
+[[maybe_unused]] void* heap_allocate_aligned(std::size_t n, std::size_t align) {
   if (n == 0) n = 1;
   // aligned_alloc wants a size that is a multiple of the alignment.
   const std::size_t size = (n + align - 1) & ~(align - 1);
@@ -104,13 +104,13 @@ void* heap_allocate_aligned(std::size_t n, std::size_t align) {
   }
 }
 
-void* scratch_or_heap(std::size_t n, std::size_t align) {
+[[maybe_unused]] void* scratch_or_heap(std::size_t n, std::size_t align) {
   if (void* p = scratch_take(n, align)) return p;
   ++t_heap;
   return align <= kDefaultAlign ? heap_allocate(n) : heap_allocate_aligned(n, align);
 }
 
-void release(void* p) noexcept {
+[[maybe_unused]] void release(void* p) noexcept {
   if (p == nullptr) return;
   if (scratch_give_back(p)) return;
   std::free(p);
@@ -246,6 +246,15 @@ bool scratch_give_back(void* p) noexcept {
 }  // namespace omniexec
 
 // ---- the replacement global operator new / delete --------------------------
+// Not in AddressSanitizer builds: its runtime defines operator new/delete
+// itself and comes first in the lookup order, and a replacement here as well
+// would bind some of libomniexec's own calls to one and some to the other
+// (ASan reports the mix as an alloc-dealloc mismatch). There the scratch
+// routing of the program's operator new is off (a program that replaces
+// operator new itself and calls scratch_take(), as the allocation tests do,
+// still routes) and Simbody's temporaries come
+// from the heap, as omniexec/scratch.hpp says.
+#if !defined(__SANITIZE_ADDRESS__)
 
 using omniexec::release;
 using omniexec::scratch_or_heap;
@@ -289,3 +298,5 @@ void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
+
+#endif  // !__SANITIZE_ADDRESS__

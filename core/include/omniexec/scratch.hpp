@@ -28,9 +28,10 @@
 // The routing lives in libomniexec's replacement of the global operator
 // new/delete: it is active in every program that links libomniexec (the
 // omniexec tools, the tests, hosts built on the SDK) and does not replace
-// the program's own operator new, if it has one. Sanitizer runtimes define
-// operator new themselves and take precedence: under ASan the arena is
-// bypassed and the library's temporaries come from the heap.
+// the program's own operator new, if it has one. AddressSanitizer's runtime
+// defines operator new itself and takes precedence, so in ASan builds
+// libomniexec does not replace it at all: the arena is bypassed and the
+// library's temporaries come from the heap.
 #pragma once
 
 #include <cstddef>

@@ -4,6 +4,9 @@
 # the Cyclone C API directly; no internal header of core.
 omniexec_add_plugin(dds_joystick SOURCES dds_joystick.cpp
   LIBS omniexec_dds_types CycloneDDS::ddsc realtime_buffers Threads::Threads)
+# Its copy of the type descriptors (idlc's C sources, compiled in) stays
+# private: no default-visibility global defined twice in one process.
+set_target_properties(omniexec_plugin_dds_joystick PROPERTIES C_VISIBILITY_PRESET hidden)
 target_compile_definitions(omniexec_plugin_dds_joystick PRIVATE
   OMNIEXEC_DDS_LOOPBACK_XML="${PROJECT_SOURCE_DIR}/core/dds/loopback.xml"
   OMNIEXEC_DDS_INSTALLED_XML="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/omniexec/dds/loopback.xml")

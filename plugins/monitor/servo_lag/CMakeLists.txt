@@ -6,7 +6,7 @@ if(OMNIEXEC_BUILD_TESTS)
   # omniquad_model: the shared ServoModel makes the synthetic truth;
   # omniexec_internal: the Executive runs hover_step with the monitor added.
   omniexec_add_test(servo_lag_test SOURCES servo_lag_test.cpp
-    LIBS omniquad_model omniexec_internal LABELS unit)
+    LIBS omniquad_model omniexec_internal omniexec_alloc_counter LABELS unit)
   # The test loads the plugin (and the vehicle stack) by name at run time.
   add_dependencies(servo_lag_test omniexec_plugin_servo_lag)
   foreach(p cvode momentum impedance omni_static)

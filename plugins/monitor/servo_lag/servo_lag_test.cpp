@@ -31,24 +31,12 @@
 #include "omniexec/testing.hpp"
 #include "omniquad/actuators.hpp"
 
-// Heap allocations on the tick path are counted by replacing the global
-// operator new (the plugin's std::vector and friends go through it).
-namespace {
-thread_local bool t_counting = false;
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-// operator delete frees what the replaced operator new took from malloc.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// Heap allocations on the tick path are counted by the shared counting
+// allocator (tests/support/alloc_counter; the plugin's std::vector and
+// friends go through it).
+#include "support/alloc_counter.hpp"
+using omniexec::test::g_allocations;
+using omniexec::test::t_counting;
 
 namespace omniexec {
 namespace {
