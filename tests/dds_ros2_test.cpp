@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -476,6 +477,46 @@ TEST(DdsBridgeThreads, AreNotRealtimeUnderASchedFifoTickThread) {
   }
   sp.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+}
+
+// Pinned tick thread (realtime.cpu): the bridge's threads run on the other
+// CPUs, never on the tick's core; the creating thread keeps its pin.
+TEST(DdsBridgeThreads, StayOffAPinnedTickThreadsCpu) {
+  use_loopback();
+  if (sysconf(_SC_NPROCESSORS_ONLN) < 2) GTEST_SKIP() << "one CPU: nowhere else to run";
+  cpu_set_t saved;
+  ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof saved, &saved), 0);
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(1, &one);
+  if (pthread_setaffinity_np(pthread_self(), sizeof one, &one) != 0) GTEST_SKIP() << "cannot pin to CPU 1";
+  const long self = syscall(SYS_gettid);
+  {
+    PluginLoader loader;
+    Scenario sc = load_scenario(test::source_path("scenarios/hover_step.yaml"),
+                                {"dds.domain=" + std::to_string(kDomain + 5)});
+    Executive exec(sc, loader);
+    exec.start("");
+    std::set<long> before;
+    for (const auto& [tid, policy] : thread_policies()) before.insert(tid);
+    DdsBridge bridge(exec, sc.dds, sc.file);
+    cpu_set_t now;
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof now, &now), 0);
+    EXPECT_TRUE(CPU_EQUAL(&now, &one)) << "the creating thread's pin is restored";
+    int created = 0;
+    for (const auto& [tid, policy] : thread_policies()) {
+      if (tid == self || before.count(tid)) continue;
+      ++created;
+      cpu_set_t set;
+      ASSERT_EQ(sched_getaffinity(static_cast<pid_t>(tid), sizeof set, &set), 0);
+      EXPECT_FALSE(CPU_ISSET(1, &set)) << "thread " << tid << " created by the bridge may run on the tick's CPU";
+      EXPECT_GT(CPU_COUNT(&set), 0);
+    }
+    EXPECT_GE(created, 2) << "the writer thread and Cyclone's threads";
+    exec.finish();
+    bridge.close();
+  }
+  pthread_setaffinity_np(pthread_self(), sizeof saved, &saved);
 }
 
 TEST(DdsRos2, Refusals) {

@@ -5,6 +5,7 @@
 #include <time.h>
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -69,11 +70,14 @@ std::int64_t realtime_ns() {
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
-// While alive, the calling thread runs SCHED_OTHER (restored after), so the
-// threads created meanwhile (the writer thread, Cyclone's recv/tev/gc/dq
-// threads, which inherit the creator's policy) are not real-time: under a
-// SCHED_FIFO tick thread they would otherwise run at its priority and could
-// hold it off its CPU.
+// While alive, the calling thread runs SCHED_OTHER and, when it is pinned
+// to one CPU (realtime.cpu), on every other online CPU (both restored
+// after), so the threads created meanwhile (the writer thread, Cyclone's
+// recv/tev/gc/dq threads, which inherit the creator's policy and affinity)
+// are neither real-time nor on the tick's core: under a SCHED_FIFO tick
+// thread they would otherwise run at its priority and could hold it off its
+// CPU, and pinned to its core they would run in its sleeps and leave it cold
+// caches (or, on an isolated core, have no other CPU at all).
 class ScopedTimeshare {
  public:
   ScopedTimeshare() {
@@ -81,8 +85,20 @@ class ScopedTimeshare {
       const sched_param other{};
       changed_ = pthread_setschedparam(pthread_self(), SCHED_OTHER, &other) == 0;
     }
+    if (pthread_getaffinity_np(pthread_self(), sizeof affinity_, &affinity_) == 0 &&
+        CPU_COUNT(&affinity_) == 1) {
+      const long online = sysconf(_SC_NPROCESSORS_ONLN);
+      cpu_set_t others;
+      CPU_ZERO(&others);
+      for (long c = 0; c < online && c < CPU_SETSIZE; ++c) {
+        if (!CPU_ISSET(static_cast<int>(c), &affinity_)) CPU_SET(static_cast<int>(c), &others);
+      }
+      pinned_ = CPU_COUNT(&others) > 0 &&
+                pthread_setaffinity_np(pthread_self(), sizeof others, &others) == 0;
+    }
   }
   ~ScopedTimeshare() {
+    if (pinned_) pthread_setaffinity_np(pthread_self(), sizeof affinity_, &affinity_);
     if (changed_) pthread_setschedparam(pthread_self(), policy_, &param_);
   }
   ScopedTimeshare(const ScopedTimeshare&) = delete;
@@ -92,6 +108,8 @@ class ScopedTimeshare {
   int policy_ = SCHED_OTHER;
   sched_param param_{};
   bool changed_ = false;
+  cpu_set_t affinity_{};
+  bool pinned_ = false;
 };
 
 bool readable(const std::string& p) {

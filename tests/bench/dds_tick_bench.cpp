@@ -9,7 +9,10 @@
 // Each case twice: paced (the real tick at 1 kHz) and hot (on_tick back to
 // back, warm caches). Prints p50, p99, max, mean in ns and the bridge's
 // counters. Numbers only.
-// Run: .build/bin/dds_tick_bench [--ticks N]   (default 20000 per case, 20 s each)
+// Run: .build/bin/dds_tick_bench [--ticks N] [--cpu C]   (default 20000 per case, 20 s each;
+//      --cpu pins the tick thread, as realtime.cpu does)
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -123,13 +126,28 @@ void run_case(const char* name, bool dds, bool ros2, int ticks, int domain, bool
 
 int main(int argc, char** argv) {
   int ticks = 20000;
+  int cpu = -1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--ticks") == 0 && i + 1 < argc) {
       ticks = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--cpu") == 0 && i + 1 < argc) {
+      cpu = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: dds_tick_bench [--ticks N]\n");
+      std::fprintf(stderr, "usage: dds_tick_bench [--ticks N] [--cpu C]\n");
       return 2;
     }
+  }
+  if (cpu >= 0) {
+    // The tick thread on CPU C, as realtime.cpu does; the bridge's threads
+    // then run on the other CPUs (DdsBridge moves them off a pinned core).
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) {
+      std::fprintf(stderr, "dds_tick_bench: cannot pin to CPU %d\n", cpu);
+      return 2;
+    }
+    std::printf("dds_tick_bench: tick thread pinned to CPU %d\n", cpu);
   }
   if (ticks < 100) {
     std::fprintf(stderr, "dds_tick_bench: --ticks must be >= 100\n");
