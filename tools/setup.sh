@@ -2,11 +2,12 @@
 # Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 #
 # Install what is missing (Debian 12 packages, via apt-get; idempotent) and
-# build omniexec into ./build (or $OMNIEXEC_BUILD_DIR). Sourced by run-demo
+# build omniexec into the folder tools/build-dir prints (beside the checkout,
+# or $OMNIEXEC_BUILD_DIR). Run by run-demo
 # and run-tests; can be run alone.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${OMNIEXEC_BUILD_DIR:-$ROOT/.build}"
+BUILD="$("$ROOT/tools/build-dir")"
 BUILD_TYPE="${OMNIEXEC_BUILD_TYPE:-RelWithDebInfo}"
 
 PACKAGES=(

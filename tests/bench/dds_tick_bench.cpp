@@ -9,7 +9,7 @@
 // Each case twice: paced (the real tick at 1 kHz) and hot (on_tick back to
 // back, warm caches). Prints p50, p99, max, mean in ns and the bridge's
 // counters. Numbers only.
-// Run: .build/bin/dds_tick_bench [--ticks N] [--cpu C]   (default 20000 per case, 20 s each;
+// Run: <build>/bin/dds_tick_bench [--ticks N] [--cpu C]   (default 20000 per case, 20 s each;
 //      --cpu pins the tick thread, as realtime.cpu does)
 #include <pthread.h>
 #include <sched.h>
