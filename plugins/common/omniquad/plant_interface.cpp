@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "omniquad/contact.hpp"
+#include "omniquad/plugin_util.hpp"
 #include "omniquad/vehicle.hpp"
 
 namespace omniquad {
@@ -105,6 +106,17 @@ void PlantOutputs::write(const omniexec::State& s, const ActuatorModels& actuato
   truth->frame = 1.0;    // B
   normal_force->value = c.normal_force;
   penetration->value = c.penetration;
+}
+
+DragAndNoise read_drag_and_noise(const omniexec::Params& params) {
+  DragAndNoise d;
+  d.drag_translational = read_nonneg3(params, "drag_translational", "N s/m");
+  d.drag_rotational = read_nonneg3(params, "drag_rotational", "N m s/rad");
+  d.noise.position = read_nonneg_double(params, "noise_position", "m");
+  d.noise.attitude = read_nonneg_double(params, "noise_attitude", "rad");
+  d.noise.velocity = read_nonneg_double(params, "noise_velocity", "m/s");
+  d.noise.angular_rate = read_nonneg_double(params, "noise_angular_rate", "rad/s");
+  return d;
 }
 
 }  // namespace omniquad

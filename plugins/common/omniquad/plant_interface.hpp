@@ -8,6 +8,7 @@
 #include "omniexec/plugin.hpp"
 #include "omniquad/actuators.hpp"
 #include "omniquad/contact.hpp"
+#include "omniquad/sensor_noise.hpp"
 #include "omniquad/vehicle.hpp"
 
 namespace omniquad {
@@ -21,6 +22,15 @@ namespace omniquad {
 /// drag_rotational, start_at_hover, the contact law's, noise_position,
 /// noise_attitude, noise_velocity, noise_angular_rate.
 void declare_plant_interface(omniexec::PluginSpec& spec);
+
+/// What those shared parameters say about drag and sensor noise, each
+/// checked finite and >= 0 (ConfigError naming the parameter otherwise).
+struct DragAndNoise {
+  Vec3 drag_translational;  ///< N s/m
+  Vec3 drag_rotational;     ///< N m s/rad
+  StateNoiseParams noise;   ///< m, rad, m/s, rad/s (standard deviations)
+};
+DragAndNoise read_drag_and_noise(const omniexec::Params& params);
 
 /// The outputs every plant writes besides its state: actuator_state,
 /// truth_wrench, contact, contact_normal_force, contact_penetration.

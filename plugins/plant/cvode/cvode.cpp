@@ -222,15 +222,13 @@ class CvodePlant final : public Plant {
     body_.inv_inertia = body_.inertia.inverse();
     if (!body_.inv_inertia.allFinite())
       throw ConfigError("the vehicle's total inertia is singular");
-    body_.drag_translational = read_vec3(params, "drag_translational", "N s/m");
-    body_.drag_rotational = read_vec3(params, "drag_rotational", "N m s/rad");
+    const omniquad::DragAndNoise drag_and_noise = omniquad::read_drag_and_noise(params);
+    body_.drag_translational = drag_and_noise.drag_translational;
+    body_.drag_rotational = drag_and_noise.drag_rotational;
     contact_ = omniquad::read_contact_params(params);
     body_.contact = &contact_;
 
-    noise_.position = read_noise(params, "noise_position", "m");
-    noise_.attitude = read_noise(params, "noise_attitude", "rad");
-    noise_.velocity = read_noise(params, "noise_velocity", "m/s");
-    noise_.angular_rate = read_noise(params, "noise_angular_rate", "rad/s");
+    noise_ = drag_and_noise.noise;
     noise_seed_ = ctx.stream_seed("noise");
 
     restart_each_tick_ = params.get_bool("restart_each_tick");
@@ -356,14 +354,6 @@ class CvodePlant final : public Plant {
   }
 
  private:
-  static Vec3 read_vec3(const Params& params, const char* name, const char* unit) {
-    return omniquad::read_nonneg3(params, name, unit);
-  }
-
-  static double read_noise(const Params& params, const char* name, const char* unit) {
-    return omniquad::read_nonneg_double(params, name, unit);
-  }
-
   // Restart CVODE at the current state with the quaternion normalised.
   bool restart() noexcept {
     std::array<double, kStates> x;

@@ -154,15 +154,13 @@ class SimbodyPlant final : public Plant {
       throw ConfigError("gravity = " + text(gravity) + " m/s^2 must be finite and >= 0");
     drive_.vehicle = &vehicle_;
     drive_.actuators = &actuators_;
-    drive_.drag_translational = read_vec3(params, "drag_translational", "N s/m");
-    drive_.drag_rotational = read_vec3(params, "drag_rotational", "N m s/rad");
+    const omniquad::DragAndNoise drag_and_noise = omniquad::read_drag_and_noise(params);
+    drive_.drag_translational = drag_and_noise.drag_translational;
+    drive_.drag_rotational = drag_and_noise.drag_rotational;
     contact_ = omniquad::read_contact_params(params);
     drive_.contact = &contact_;
 
-    noise_.position = read_noise(params, "noise_position", "m");
-    noise_.attitude = read_noise(params, "noise_attitude", "rad");
-    noise_.velocity = read_noise(params, "noise_velocity", "m/s");
-    noise_.angular_rate = read_noise(params, "noise_angular_rate", "rad/s");
+    noise_ = drag_and_noise.noise;
     noise_seed_ = ctx.stream_seed("noise");
 
     start_at_hover_ = params.get_bool("start_at_hover");
@@ -299,14 +297,6 @@ class SimbodyPlant final : public Plant {
   }
 
  private:
-  static Vec3 read_vec3(const Params& params, const char* name, const char* unit) {
-    return omniquad::read_nonneg3(params, name, unit);
-  }
-
-  static double read_noise(const Params& params, const char* name, const char* unit) {
-    return omniquad::read_nonneg_double(params, name, unit);
-  }
-
   static double check_finite(const char* field, int i, double v) {
     if (!std::isfinite(v))
       throw ConfigError(std::string("initial_state.") + field + "[" + std::to_string(i) +

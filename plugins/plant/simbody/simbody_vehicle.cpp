@@ -322,19 +322,19 @@ VehicleModel::VehicleModel(const VehicleModelConfig& c, const SolverConfig& solv
         break;
     }
     if (m.integrator) {
-    // Fixed steps (initial = minimum = maximum step: error control, where a
-    // method has it, can neither shrink nor grow it), no interpolation: every
-    // stepTo(t1) ends on t1 exactly, with the last step shortened to reach it.
-    m.integrator->setFixedStepSize(solver.step);
-    m.integrator->setAllowInterpolation(false);
-    m.integrator->setProjectInterpolatedStates(false);
-    m.integrator->setAccuracy(1e-6);
-    // Quaternion normalisation is the model's only constraint: project when
-    // the norm has drifted by 1e-6 (as the cvode plant renormalises). The
-    // rotation is built from q / |q| and q' is linear in q, so the drift
-    // changes nothing else; projecting at every step (a tolerance of 1e-9)
-    // cost 2 us per advance more for the same trajectory.
-    m.integrator->setConstraintTolerance(1e-6);
+      // Fixed steps (initial = minimum = maximum step: error control, where a
+      // method has it, can neither shrink nor grow it), no interpolation: every
+      // stepTo(t1) ends on t1 exactly, with the last step shortened to reach it.
+      m.integrator->setFixedStepSize(solver.step);
+      m.integrator->setAllowInterpolation(false);
+      m.integrator->setProjectInterpolatedStates(false);
+      m.integrator->setAccuracy(1e-6);
+      // Quaternion normalisation is the model's only constraint: project when
+      // the norm has drifted by 1e-6 (as the cvode plant renormalises). The
+      // rotation is built from q / |q| and q' is linear in q, so the drift
+      // changes nothing else; projecting at every step (a tolerance of 1e-9)
+      // cost 2 us per advance more for the same trajectory.
+      m.integrator->setConstraintTolerance(1e-6);
     }
   } catch (const std::invalid_argument&) {
     throw;
@@ -429,19 +429,19 @@ bool VehicleModel::advance_to(double t1) noexcept {
         }
       }
     } else {
-    // stepTo() returns early at the start of a continuous interval (after
-    // initialize) without advancing: loop until t1 is reached. Fixed steps:
-    // at most ceil((t1 - t) / h) steps, plus that first return.
-    const double t0 = m.integrator->getTime();
-    const long max_calls = 3 + static_cast<long>(std::ceil((t1 - t0) / m.solver.step));
-    long calls = 0;
-    while (m.integrator->getTime() < t1) {
-      m.integrator->stepTo(t1);
-      if (++calls > max_calls) {
-        m.fail("the integrator did not reach the end of the period");
-        return false;
+      // stepTo() returns early at the start of a continuous interval (after
+      // initialize) without advancing: loop until t1 is reached. Fixed steps:
+      // at most ceil((t1 - t) / h) steps, plus that first return.
+      const double t0 = m.integrator->getTime();
+      const long max_calls = 3 + static_cast<long>(std::ceil((t1 - t0) / m.solver.step));
+      long calls = 0;
+      while (m.integrator->getTime() < t1) {
+        m.integrator->stepTo(t1);
+        if (++calls > max_calls) {
+          m.fail("the integrator did not reach the end of the period");
+          return false;
+        }
       }
-    }
     }
   } catch (const std::exception& e) {
     m.fail(e.what());
