@@ -353,9 +353,8 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
 }
 
 TEST(DdsRos2, SticksMapToJoy) {
-  // The bridge publishes no native sticks topic yet (omniexec_signals.idl has
-  // no Sticks type); the mirror is exercised directly on a real participant,
-  // the way the bridge's writer thread calls it.
+  // The mirror exercised directly on a real participant, the way the
+  // bridge's writer thread calls it.
   use_loopback();
   const dds_entity_t pp = dds_create_participant(kDomain + 1, nullptr, nullptr);
   ASSERT_GT(pp, 0);
@@ -368,7 +367,7 @@ TEST(DdsRos2, SticksMapToJoy) {
   // Row: tick, t, then Sticks: left x y, right x y, body roll pitch, rate[4], valid.
   const double rows[2][13] = {{250, 0.25, 0.1, -0.2, 0.3, -0.4, 0.05, -0.06, 9, 9, 9, 9, 1},
                               {500, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
-  for (const auto& row : rows) joy->write(row);
+  for (const auto& row : rows) joy->write(row[1], row + 2, dds_time());
   struct J {
     std::int64_t ns;
     std::string frame;

@@ -8,6 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <map>
+#include <thread>
+#include <time.h>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -291,6 +295,83 @@ TEST(DdsBridge, TickSideDoesNotAllocate) {
     EXPECT_EQ(st.pushed + st.dropped, st.topic == "omniexec/events" ? 1u : 20001u) << st.topic;
     EXPECT_EQ(st.written, st.pushed) << st.topic;
   }
+  // One row per queued tick (every topic at the base rate; in simulated
+  // time the ticks outrun the writer thread, so some rows are dropped), each
+  // timed tick -> dds_write.
+  std::int64_t state_pushed = -1;
+  for (const auto& st : bridge.stats()) {
+    if (st.topic == "omniexec/state") state_pushed = static_cast<std::int64_t>(st.pushed);
+  }
+  EXPECT_EQ(bridge.queue_delay().rows, state_pushed);
+}
+
+// The DDS source timestamp of a sample is when its tick sampled the bus
+// (TickInfo::sampled_ns, on CLOCK_MONOTONIC), converted to CLOCK_REALTIME,
+// not when the writer thread got round to dds_write: ticks stamped 2 s in
+// the past arrive stamped 2 s in the past, 1 ms apart as their ticks. One
+// ring carries all topics: a topic at a tenth of the rate gets exactly its
+// ticks.
+TEST(DdsBridge, SourceTimestampIsTheTicksSampleTime) {
+  use_loopback();
+  PluginLoader loader;
+  Scenario sc = load_scenario(test::source_path("scenarios/hover_step.yaml"),
+                              {"dds.enabled=true", "dds.domain=" + std::to_string(kDomain + 4),
+                               "dds.topics={state: {rate: 1000}, timing: {rate: 100}}"});
+  Executive exec(sc, loader);
+  exec.start("");
+  const dds_entity_t pp = dds_create_participant(kDomain + 4, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Reader<omniexec_dds_State> state(pp, &omniexec_dds_State_desc, "omniexec/state", false);
+  Reader<omniexec_dds_Timing> timing(pp, &omniexec_dds_Timing_desc, "omniexec/timing", false);
+  Reader<omniexec_dds_RunEvent> events(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", true);
+  DdsBridge bridge(exec, sc.dds, sc.file);
+  ASSERT_TRUE(bridge.wait_for_readers(1, 10.0));
+  timespec mono{}, real{};
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  clock_gettime(CLOCK_REALTIME, &real);
+  const std::int64_t mono0 = mono.tv_sec * 1'000'000'000LL + mono.tv_nsec;
+  const std::int64_t real0 = real.tv_sec * 1'000'000'000LL + real.tv_nsec;
+  const std::int64_t past = 2'000'000'000;  // the ticks' samples: 2 s ago
+  constexpr int kTicks = 200;
+  for (int k = 0; k < kTicks; ++k) {
+    TickInfo info;
+    info.tick = k;
+    info.t = k * 1e-3;
+    info.sampled_ns = mono0 - past + k * 1'000'000LL;
+    bridge.on_tick(info);
+    if (k % 20 == 19) std::this_thread::sleep_for(std::chrono::milliseconds(2));  // keep-all reader, no loss on loopback
+  }
+  bridge.close();
+  std::map<std::int64_t, dds_time_t> stamps;  // tick -> source timestamp (state)
+  std::vector<std::int64_t> timing_ticks;
+  for (int i = 0; i < 300 && (stamps.size() < kTicks || timing_ticks.size() < kTicks / 10); ++i) {
+    void* p = nullptr;
+    dds_sample_info_t si;
+    while (dds_take(state.reader, &p, &si, 1, 1) > 0) {
+      if (si.valid_data) stamps[static_cast<const omniexec_dds_State*>(p)->tick] = si.source_timestamp;
+      dds_return_loan(state.reader, &p, 1);
+    }
+    for (const auto& s : timing.take_all()) timing_ticks.push_back(s.tick);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(stamps.size(), static_cast<std::size_t>(kTicks));
+  for (const auto& [k, ts] : stamps) {
+    const std::int64_t expected = real0 - past + k * 1'000'000LL;
+    EXPECT_LT(std::llabs(ts - expected), 5'000'000LL) << "tick " << k << ": stamped " << (ts - real0) * 1e-9
+                                                      << " s from now, expected " << (expected - real0) * 1e-9;
+  }
+  for (auto it = std::next(stamps.begin()); it != stamps.end(); ++it) {
+    EXPECT_NEAR(static_cast<double>(it->second - std::prev(it)->second), 1e6, 1e4) << "tick " << it->first;
+  }
+  ASSERT_EQ(timing_ticks.size(), static_cast<std::size_t>(kTicks / 10));
+  for (std::size_t i = 0; i < timing_ticks.size(); ++i) EXPECT_EQ(timing_ticks[i], static_cast<std::int64_t>(10 * i));
+  std::uint64_t state_pushed = 0;
+  for (const auto& st : bridge.stats()) {
+    if (st.topic == "omniexec/state") state_pushed = st.pushed;
+  }
+  EXPECT_EQ(state_pushed, static_cast<std::uint64_t>(kTicks));
+  EXPECT_EQ(bridge.queue_delay().rows, kTicks);
+  dds_delete(pp);
 }
 
 TEST(DdsMonitor, EchoesAndCountsStateFromARun) {

@@ -5,8 +5,11 @@
 #include <time.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -46,7 +49,7 @@ static_assert(kStampedLayoutMatches<omniexec_dds_Sticks, Sticks>);
 static_assert(kStampedLayoutMatches<omniexec_dds_HapticFeedback, HapticFeedback>);
 static_assert(omniexec_dds_kMaxActuators == kMaxActuators);
 
-constexpr std::size_t kRingRows = 4096;  // per topic: 4 s at 1 kHz
+constexpr std::size_t kRingRows = 4096;  // 4 s at 1 kHz (fewer when rows are wide: kRingBytes)
 
 const dds_topic_descriptor_t* descriptor_for(SignalType type) {
   switch (type) {
@@ -125,83 +128,199 @@ std::string dds_default_config_path() {
   return {};
 }
 
+namespace {
+
+// One ring carries every topic: a row per tick on which at least one topic
+// is due, {tick, t, due mask, sampled_ns, then each topic's doubles at its
+// fixed offset}. The tick writes one contiguous row and moves one index,
+// however many topics there are (six rings cost six indices' and six slots'
+// cache misses after each paced sleep).
+constexpr std::size_t kRowHeader = 4;
+constexpr std::size_t kMaxTopics = 64;  // bits of the due mask
+constexpr std::size_t kRingBytes = std::size_t{8} << 20;  // cap of the ring's memory
+
+std::uint64_t bits_of(double d) {
+  std::uint64_t u;
+  std::memcpy(&u, &d, sizeof u);
+  return u;
+}
+double as_double(std::uint64_t u) {
+  double d;
+  std::memcpy(&d, &u, sizeof d);
+  return d;
+}
+
+}  // namespace
+
 struct DdsBridge::Impl {
+  // Tick side: what on_tick reads, contiguous (one or two cache lines for
+  // the usual six topics).
+  struct Lane {
+    const double* source = nullptr;  // bus slot; nullptr for timing
+    std::uint32_t n = 0;             // doubles in the signal
+    std::uint32_t offset = 0;        // where they start in the row
+    std::int64_t divisor = 1;
+  };
+  // Writer-thread side, one per topic.
   struct Topic {
     std::string name;
     std::string signal;
-    const double* source = nullptr;  // bus slot; nullptr for timing
-    std::size_t n = 0;               // doubles in the signal
+    std::size_t n = 0;
+    std::size_t offset = 0;
     std::int64_t divisor = 1;
     bool stamped = false;            // sample ends in seq, stamp_ns (sticks, haptic_feedback)
     std::uint64_t seq = 0;           // writer thread's last seq
     dds_entity_t topic = 0;
     dds_entity_t writer = 0;
-    std::unique_ptr<RowRing> ring;   // rows: tick, t, data...
-    std::vector<double> row;         // writer thread's pop buffer
     std::vector<std::max_align_t> sample;  // writer thread's sample buffer
-    // Tick-side counters (one writer: the tick; a plain load + store, no
-    // locked read-modify-write) on their own cache line, apart from the writer
-    // thread's: sharing one line cost a cache miss and a stall per topic and tick.
-    alignas(64) std::atomic<std::uint64_t> pushed{0}, dropped{0};
-    alignas(64) std::atomic<std::uint64_t> written{0}, errors{0};
+    std::atomic<std::uint64_t> taken{0}, written{0}, errors{0};
     Ros2Mirror* ros2 = nullptr;      // dds.ros2: the topic's ROS 2 mirror (owned by Impl::ros2), or none
   };
-  std::vector<std::unique_ptr<Topic>> topics;
+  std::vector<Lane> lanes;                       // tick side
+  std::vector<std::unique_ptr<Topic>> topics;    // same order as lanes
+  std::unique_ptr<RowRing> ring;                 // all topics' rows
+  // Tick-side counters, per topic, written by the tick only (a plain load and
+  // store), apart from everything the writer thread writes.
+  std::unique_ptr<std::atomic<std::uint64_t>[]> pushed, dropped;
   std::unique_ptr<Ros2Topics> ros2;  // dds.ros2 (ros2_topics.hpp), or null
-  Topic events;
+  // Run events: a ring of their own (written off the tick).
+  struct Events {
+    dds_entity_t topic = 0, writer = 0;
+    std::unique_ptr<RowRing> ring;
+    std::atomic<std::uint64_t> pushed{0}, dropped{0}, written{0}, errors{0};
+  } events;
   dds_entity_t participant = 0;
   std::thread thread;
   std::atomic<bool> stop{false};
   bool closed = false;
 
-  // Writer thread: one pass over all rings; returns the number written.
+  // Writer thread's wake-up plan (see run()).
+  std::int64_t wall_period_ns = 0;  // paced clocks: wall time of one base tick; 0 for clock: sim
+  std::int64_t row_ticks = 1;       // smallest divisor: ticks between rows when every topic is regular
+  std::int64_t last_sampled_ns = -1;
+  std::vector<double> row;          // writer thread's pop buffer
+  Histogram queue_delay;            // tick's sampled_ns -> dds_write, ns (writer thread; read after close)
+
+  // Writer thread: everything queued; returns the number of rows written.
   std::size_t drain() {
     std::size_t n = 0;
-    for (auto& tp : topics) n += drain(*tp);
-    n += drain_events();
-    return n;
-  }
-  std::size_t drain(Topic& tp) {
-    std::size_t n = 0;
-    auto* bytes = reinterpret_cast<unsigned char*>(tp.sample.data());
-    while (tp.ring->pop(tp.row.data())) {
-      const std::int64_t tick = static_cast<std::int64_t>(tp.row[0]);
-      std::memcpy(bytes, &tick, sizeof tick);
-      std::memcpy(bytes + sizeof(double), tp.row.data() + 1, (tp.row.size() - 1) * sizeof(double));
-      if (tp.stamped) {
-        const std::uint64_t seq = ++tp.seq;
-        const std::int64_t stamp = realtime_ns();
-        std::memcpy(bytes + tp.row.size() * sizeof(double), &seq, sizeof seq);
-        std::memcpy(bytes + (tp.row.size() + 1) * sizeof(double), &stamp, sizeof stamp);
+    const std::int64_t to_realtime = realtime_ns() - monotonic_ns();
+    while (ring->pop(row.data())) {
+      const auto tick = static_cast<std::int64_t>(row[0]);
+      const double t = row[1];
+      std::uint64_t due = bits_of(row[2]);
+      const auto sampled = static_cast<std::int64_t>(bits_of(row[3]));
+      // The sample's DDS source timestamp is when the tick sampled the bus
+      // (on this host's CLOCK_REALTIME), so a reader's latency includes the
+      // ring and this thread's wake-up as well as the network path.
+      const dds_time_t source = sampled + to_realtime;
+      queue_delay.record(monotonic_ns() - sampled);
+      last_sampled_ns = sampled;
+      while (due != 0) {
+        const int i = __builtin_ctzll(due);
+        due &= due - 1;
+        write(*topics[static_cast<std::size_t>(i)], tick, t, source);
       }
-      if (dds_write(tp.writer, bytes) < 0) tp.errors.fetch_add(1, std::memory_order_relaxed);
-      else tp.written.fetch_add(1, std::memory_order_relaxed);
-      if (tp.ros2 != nullptr) tp.ros2->write(tp.row.data());  // same row, ROS 2 types
       ++n;
     }
-    return n;
+    return n + drain_events();
+  }
+  void write(Topic& tp, std::int64_t tick, double t, dds_time_t source) {
+    tp.taken.fetch_add(1, std::memory_order_relaxed);
+    auto* bytes = reinterpret_cast<unsigned char*>(tp.sample.data());
+    const double* data = row.data() + kRowHeader + tp.offset;
+    std::memcpy(bytes, &tick, sizeof tick);
+    std::memcpy(bytes + sizeof(double), &t, sizeof t);
+    std::memcpy(bytes + 2 * sizeof(double), data, tp.n * sizeof(double));
+    if (tp.stamped) {
+      const std::uint64_t seq = ++tp.seq;
+      const std::int64_t stamp = source;
+      std::memcpy(bytes + (2 + tp.n) * sizeof(double), &seq, sizeof seq);
+      std::memcpy(bytes + (3 + tp.n) * sizeof(double), &stamp, sizeof stamp);
+    }
+    if (dds_write_ts(tp.writer, bytes, source) < 0) tp.errors.fetch_add(1, std::memory_order_relaxed);
+    else tp.written.fetch_add(1, std::memory_order_relaxed);
+    if (tp.ros2 != nullptr) tp.ros2->write(t, data, source);  // same row, ROS 2 types
   }
   std::size_t drain_events() {
     std::size_t n = 0;
-    while (events.ring->pop(events.row.data())) {
+    double ev_row[5];
+    while (events.ring->pop(ev_row)) {
       omniexec_dds_RunEvent ev{};
-      ev.kind = static_cast<int32_t>(events.row[0]);
-      ev.tick = static_cast<int64_t>(events.row[1]);
-      ev.t = events.row[2];
-      ev.wall_ns = static_cast<int64_t>(events.row[3]);
-      ev.status = static_cast<int32_t>(events.row[4]);
+      ev.kind = static_cast<int32_t>(ev_row[0]);
+      ev.tick = static_cast<int64_t>(ev_row[1]);
+      ev.t = ev_row[2];
+      ev.wall_ns = static_cast<int64_t>(ev_row[3]);
+      ev.status = static_cast<int32_t>(ev_row[4]);
       if (dds_write(events.writer, &ev) < 0) events.errors.fetch_add(1, std::memory_order_relaxed);
       else events.written.fetch_add(1, std::memory_order_relaxed);
       ++n;
     }
     return n;
   }
+  // The writer thread. The tick cannot wake it (that would be a system call
+  // on the tick), so it plans its own wake-ups. With a paced clock rows come
+  // one wall period (times the smallest divisor) apart: it sleeps until
+  // shortly before the next row is due (early by its own measured wake-up
+  // lateness, which on a VM is tens of microseconds), then spins (reading
+  // the ring's index, no system call) until the row arrives or kSpin after
+  // it was due; a later row is polled for every kPoll, and when none has
+  // come for half a period (a stalled or finished tick) every kIdle. With
+  // clock: sim ticks are not paced: rows are drained every kIdle in batches.
+  static constexpr std::int64_t kLead = 3'000;     // ns after the expected sample time
+  static constexpr std::int64_t kMargin = 5'000;   // ns woken before that, beyond the lateness
+  static constexpr std::int64_t kSpin = 30'000;    // ns spun past the due time at most
+  static constexpr std::int64_t kPoll = 20'000;    // ns
+  static constexpr std::int64_t kIdle = 500'000;   // ns
+  std::int64_t wake_late_ns = 20'000;  // estimate of this thread's wake-up lateness (EWMA, writer thread)
+  std::atomic<std::uint64_t> spin_ns{0};  // total time spent spinning (writer thread; for the docs' CPU figure)
+  static void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+  }
   void run() {
+    // Sleeps end when asked: the default timer slack of a SCHED_OTHER thread
+    // (50 us) would be added to every wake-up.
+    prctl(PR_SET_TIMERSLACK, 1000UL, 0UL, 0UL, 0UL);
     while (true) {
       const bool stopping = stop.load(std::memory_order_acquire);
       const std::size_t n = drain();
       if (stopping && n == 0) break;
-      if (n == 0) std::this_thread::sleep_for(std::chrono::microseconds(500));
+      if (n > 0) continue;
+      const std::int64_t now = monotonic_ns();
+      if (wall_period_ns == 0 || last_sampled_ns < 0) {
+        sleep_until(now + kIdle);
+        continue;
+      }
+      const std::int64_t gap = row_ticks * wall_period_ns;
+      const std::int64_t due = last_sampled_ns + gap + kLead;
+      if (now + wake_late_ns + kMargin < due) {
+        const std::int64_t at = due - wake_late_ns - kMargin;
+        sleep_until(at);
+        const std::int64_t woke = monotonic_ns();
+        wake_late_ns += ((woke - at) - wake_late_ns) / 8;
+        wake_late_ns = std::clamp<std::int64_t>(wake_late_ns, 0, gap / 2);
+        std::int64_t t = woke;
+        while (ring->size() == 0 && t < due + kSpin && !stop.load(std::memory_order_relaxed)) {
+          cpu_relax();
+          t = monotonic_ns();
+        }
+        spin_ns.fetch_add(static_cast<std::uint64_t>(t - woke), std::memory_order_relaxed);
+      } else if (now < due + gap / 2) {
+        sleep_until(now + kPoll);
+      } else {
+        sleep_until(now + kIdle);
+      }
+    }
+  }
+  static void sleep_until(std::int64_t mono_ns) {
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(mono_ns / 1'000'000'000);
+    ts.tv_nsec = static_cast<long>(mono_ns % 1'000'000'000);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
   }
 };
@@ -229,6 +348,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   }
 
   const double base = exec.rate_hz();
+  std::size_t width = kRowHeader;
   for (const auto& tc : config.topics) {
     auto tp = std::make_unique<Impl::Topic>();
     tp->name = "omniexec/" + tc.name;
@@ -240,6 +360,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
            std::to_string(rate) + " Hz does not divide the base rate " + std::to_string(base) + " Hz");
     }
     tp->divisor = static_cast<std::int64_t>(std::round(d));
+    const double* source = nullptr;
     if (tc.signal == "timing") {
       tp->n = 3;
     } else {
@@ -254,14 +375,35 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
                  ", which has no DDS type yet (state, reference, wrench, actuator_command, actuator_state, "
                  "sticks, haptic_feedback, servo_lag)");
       }
-      tp->source = exec.signal_data(tc.signal);
+      source = exec.signal_data(tc.signal);
       tp->n = signal_type_info(type).doubles;
       tp->stamped = stamped(type);
     }
-    tp->ring = std::make_unique<RowRing>(2 + tp->n, kRingRows);
-    tp->row.resize(2 + tp->n);
+    if (m.topics.size() == kMaxTopics) {
+      fail(tc.where, tc.key, "more than " + std::to_string(kMaxTopics) + " DDS topics in one run");
+    }
+    tp->offset = width - kRowHeader;
+    width += tp->n;
     tp->sample.resize(((4 + tp->n) * sizeof(double) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
+    m.lanes.push_back({source, static_cast<std::uint32_t>(tp->n), static_cast<std::uint32_t>(tp->offset),
+                       tp->divisor});
     m.topics.push_back(std::move(tp));
+  }
+  const std::size_t rows = std::max<std::size_t>(64, std::min(kRingRows, kRingBytes / (width * sizeof(double))));
+  m.ring = std::make_unique<RowRing>(width, rows);
+  m.row.resize(width);
+  m.pushed = std::make_unique<std::atomic<std::uint64_t>[]>(m.topics.size());
+  m.dropped = std::make_unique<std::atomic<std::uint64_t>[]>(m.topics.size());
+  for (std::size_t i = 0; i < m.topics.size(); ++i) {
+    m.pushed[i].store(0);
+    m.dropped[i].store(0);
+  }
+  m.row_ticks = 0;
+  for (const auto& l : m.lanes) m.row_ticks = m.row_ticks == 0 ? l.divisor : std::min(m.row_ticks, l.divisor);
+  if (m.row_ticks == 0) m.row_ticks = 1;
+  if (exec.scenario().clock != "sim") {
+    const double scale = exec.scenario().clock == "scaled" ? exec.scenario().realtime.scale : 1.0;
+    m.wall_period_ns = static_cast<std::int64_t>(std::llround(1e9 / base / scale));
   }
 
   m.participant = dds_create_participant(static_cast<dds_domainid_t>(config.domain), nullptr, nullptr);
@@ -285,7 +427,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   dds_qset_durability(data_qos, DDS_DURABILITY_VOLATILE);
   for (auto& tp : m.topics) {
     const dds_topic_descriptor_t* desc =
-        tp->source == nullptr ? &omniexec_dds_Timing_desc
+        tp->signal == "timing" ? &omniexec_dds_Timing_desc
                               : descriptor_for([&] {
                                   SignalType ty{};
                                   exec.signal_type(tp->signal, ty);
@@ -303,7 +445,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
       m.ros2 = std::make_unique<Ros2Topics>(m.participant);
       for (auto& tp : m.topics) {
         SignalType ty{};
-        if (tp->source != nullptr && exec.signal_type(tp->signal, ty)) {
+        if (tp->signal != "timing" && exec.signal_type(tp->signal, ty)) {
           tp->ros2 = m.ros2->add(tp->name.substr(std::strlen("omniexec/")), ty, where);
         }
       }
@@ -319,16 +461,13 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   dds_qset_reliability(ev_qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(ev_qos, DDS_HISTORY_KEEP_LAST, 16);
   dds_qset_durability(ev_qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-  m.events.name = "omniexec/events";
-  m.events.signal = "events";
-  m.events.topic = check(dds_create_topic(m.participant, &omniexec_dds_RunEvent_desc, m.events.name.c_str(),
+  m.events.topic = check(dds_create_topic(m.participant, &omniexec_dds_RunEvent_desc, "omniexec/events",
                                           nullptr, nullptr),
                          "topic omniexec/events");
   m.events.writer = check(dds_create_writer(m.participant, m.events.topic, ev_qos, nullptr),
                           "writer omniexec/events");
   dds_delete_qos(ev_qos);
   m.events.ring = std::make_unique<RowRing>(5, 64);
-  m.events.row.resize(5);
 
   m.thread = std::thread([&m] { m.run(); });
 }
@@ -339,26 +478,39 @@ DdsBridge::~DdsBridge() {
 }
 
 void DdsBridge::on_tick(const TickInfo& info) noexcept {
-  for (auto& tp : impl_->topics) {
-    Impl::Topic& topic = *tp;
-    if (info.tick % topic.divisor != 0) continue;
-    double* row = topic.ring->begin_push();
-    if (row == nullptr) {
-      topic.dropped.store(topic.dropped.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-      continue;
-    }
-    row[0] = static_cast<double>(info.tick);
-    row[1] = info.t;
-    if (topic.source != nullptr) {
-      std::memcpy(row + 2, topic.source, topic.n * sizeof(double));
-    } else {
-      row[2] = static_cast<double>(info.prev_tick_ns) * 1e-9;
-      row[3] = static_cast<double>(info.wakeup_ns) * 1e-9;
-      row[4] = static_cast<double>(info.deadline_misses);
-    }
-    topic.ring->commit_push();
-    topic.pushed.store(topic.pushed.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  Impl& m = *impl_;
+  const std::size_t nt = m.lanes.size();
+  std::uint64_t due = 0;
+  for (std::size_t i = 0; i < nt; ++i) {
+    const std::int64_t d = m.lanes[i].divisor;
+    if (d == 1 || info.tick % d == 0) due |= std::uint64_t{1} << i;
   }
+  if (due == 0) return;
+  double* row = m.ring->begin_push();
+  if (row == nullptr) {
+    for (std::size_t i = 0; i < nt; ++i) {
+      if ((due >> i) & 1U) m.dropped[i].store(m.dropped[i].load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    }
+    return;
+  }
+  row[0] = static_cast<double>(info.tick);
+  row[1] = info.t;
+  row[2] = as_double(due);
+  row[3] = as_double(static_cast<std::uint64_t>(info.sampled_ns));
+  double* data = row + kRowHeader;
+  for (std::size_t i = 0; i < nt; ++i) {
+    if (((due >> i) & 1U) == 0) continue;
+    const Impl::Lane& l = m.lanes[i];
+    if (l.source != nullptr) {
+      std::memcpy(data + l.offset, l.source, l.n * sizeof(double));
+    } else {
+      data[l.offset] = static_cast<double>(info.prev_tick_ns) * 1e-9;
+      data[l.offset + 1] = static_cast<double>(info.wakeup_ns) * 1e-9;
+      data[l.offset + 2] = static_cast<double>(info.deadline_misses);
+    }
+    m.pushed[i].store(m.pushed[i].load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
+  m.ring->commit_push();
 }
 
 void DdsBridge::publish_event(EventKind kind, std::int64_t tick, double t, std::int32_t status) noexcept {
@@ -400,17 +552,25 @@ void DdsBridge::close() {
 }
 
 std::vector<DdsTopicStats> DdsBridge::stats() const {
+  const Impl& m = *impl_;
   std::vector<DdsTopicStats> out;
-  auto add = [&](const Impl::Topic& tp) {
-    out.push_back({tp.name, tp.signal, tp.divisor, tp.pushed.load(), tp.dropped.load(), tp.written.load(),
+  for (std::size_t i = 0; i < m.topics.size(); ++i) {
+    const Impl::Topic& tp = *m.topics[i];
+    out.push_back({tp.name, tp.signal, tp.divisor, m.pushed[i].load(), m.dropped[i].load(), tp.written.load(),
                    tp.errors.load()});
-  };
-  for (const auto& tp : impl_->topics) add(*tp);
-  add(impl_->events);
-  if (impl_->ros2) {
-    for (auto& s : impl_->ros2->stats()) out.push_back(std::move(s));
+  }
+  out.push_back({"omniexec/events", "events", 1, m.events.pushed.load(), m.events.dropped.load(),
+                 m.events.written.load(), m.events.errors.load()});
+  if (m.ros2) {
+    for (auto& s : m.ros2->stats()) out.push_back(std::move(s));
   }
   return out;
+}
+
+DdsQueueDelay DdsBridge::queue_delay() const {
+  const Histogram& h = impl_->queue_delay;
+  return {h.count(), h.quantile(0.5), h.quantile(0.99), h.max(),
+          static_cast<std::int64_t>(impl_->spin_ns.load())};
 }
 
 }  // namespace omniexec

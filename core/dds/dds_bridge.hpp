@@ -35,6 +35,14 @@ struct DdsTopicStats {
   std::uint64_t write_errors = 0;
 };
 
+/// Tick -> dds_write delay over the run: from the tick's sampled_ns to the
+/// writer thread taking the row (the ring and the writer thread's wake-up).
+struct DdsQueueDelay {
+  std::int64_t rows = 0;
+  std::int64_t p50_ns = 0, p99_ns = 0, max_ns = 0;
+  std::int64_t spin_ns = 0;  ///< total time the writer thread spun waiting for a due row
+};
+
 class DdsBridge final : public TickObserver {
  public:
   /// Run events (topic omniexec/events).
@@ -63,6 +71,8 @@ class DdsBridge final : public TickObserver {
   void close();
 
   std::vector<DdsTopicStats> stats() const;
+  /// Read after close().
+  DdsQueueDelay queue_delay() const;
   /// The CYCLONEDDS_URI the participant was created with ("" = Cyclone's own default).
   const std::string& cyclone_uri() const { return uri_; }
 

@@ -147,15 +147,13 @@ std::vector<DdsTopicStats> Ros2Topics::stats() const {
   return out;
 }
 
-void Ros2Mirror::put(Out& o, const void* sample) noexcept {
-  if (dds_write(o.writer, sample) < 0) o.errors.fetch_add(1, std::memory_order_relaxed);
+void Ros2Mirror::put(Out& o, const void* sample, dds_time_t source) noexcept {
+  if (dds_write_ts(o.writer, sample, source) < 0) o.errors.fetch_add(1, std::memory_order_relaxed);
   else o.written.fetch_add(1, std::memory_order_relaxed);
 }
 
-void Ros2Mirror::write(const double* row) noexcept {
+void Ros2Mirror::write(double t, const double* d, dds_time_t source) noexcept {
   rows_.fetch_add(1, std::memory_order_relaxed);
-  const double t = row[1];
-  const double* d = row + 2;  // the bus slot, verbatim (signals.hpp layout)
   switch (type_) {
     case SignalType::State: {
       State s;
@@ -163,7 +161,7 @@ void Ros2Mirror::write(const double* row) noexcept {
       geometry_msgs_msg_dds__PoseStamped_ pose{};
       fill_header(pose.header, t, kRos2WorldFrame);
       fill_pose(pose.pose, s.p_WB, s.q_WB);
-      put(*outs_[0], &pose);
+      put(*outs_[0], &pose, source);
       // Twist expressed in B (nav_msgs/Odometry's convention for the body twist).
       geometry_msgs_msg_dds__TwistStamped_ tw{};
       fill_header(tw.header, t, kRos2BodyFrame);
@@ -171,7 +169,7 @@ void Ros2Mirror::write(const double* row) noexcept {
       rotate_to_body(s.q_WB, s.v_WB_W, v_B);
       tw.twist.linear = {v_B[0], v_B[1], v_B[2]};
       tw.twist.angular = {s.w_WB_B[0], s.w_WB_B[1], s.w_WB_B[2]};
-      put(*outs_[1], &tw);
+      put(*outs_[1], &tw, source);
       break;
     }
     case SignalType::Reference: {
@@ -180,7 +178,7 @@ void Ros2Mirror::write(const double* row) noexcept {
       geometry_msgs_msg_dds__PoseStamped_ pose{};
       fill_header(pose.header, t, kRos2WorldFrame);
       fill_pose(pose.pose, r.p_WB, r.q_WB);
-      put(*outs_[0], &pose);
+      put(*outs_[0], &pose, source);
       break;
     }
     case SignalType::Wrench: {
@@ -190,7 +188,7 @@ void Ros2Mirror::write(const double* row) noexcept {
       fill_header(ws.header, t, w.frame == 1.0 ? kRos2BodyFrame : kRos2WorldFrame);
       ws.wrench.force = {w.f[0], w.f[1], w.f[2]};
       ws.wrench.torque = {w.tau[0], w.tau[1], w.tau[2]};
-      put(*outs_[0], &ws);
+      put(*outs_[0], &ws, source);
       break;
     }
     case SignalType::Sticks: {
@@ -208,7 +206,7 @@ void Ros2Mirror::write(const double* row) noexcept {
       joy.buttons._maximum = joy.buttons._length = kJoyButtons;
       joy.buttons._buffer = buttons;
       joy.buttons._release = false;
-      put(*outs_[0], &joy);
+      put(*outs_[0], &joy, source);
       break;
     }
     default: break;

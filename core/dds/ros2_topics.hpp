@@ -84,10 +84,12 @@ class Ros2Topics {
 /// The mirror of one native topic: one or two ROS 2 writers.
 class Ros2Mirror {
  public:
-  /// Writer thread (not real-time): convert `row` = {tick, t, signal doubles}
-  /// and write. noexcept; errors are counted. No allocation (strings and
-  /// sequences point into storage owned by the mirror).
-  void write(const double* row) noexcept;
+  /// Writer thread (not real-time): convert the signal's doubles `d` (the
+  /// bus slot verbatim, signals.hpp layout) of the tick at simulated time `t`
+  /// and write them with DDS source timestamp `source` (CLOCK_REALTIME ns).
+  /// noexcept; errors are counted. No allocation (strings and sequences
+  /// point into storage owned by the mirror).
+  void write(double t, const double* d, dds_time_t source) noexcept;
 
  private:
   friend class Ros2Topics;
@@ -101,7 +103,7 @@ class Ros2Mirror {
   std::string key_;
   std::vector<std::unique_ptr<Out>> outs_;
   std::atomic<std::uint64_t> rows_{0};
-  void put(Out& o, const void* sample) noexcept;
+  void put(Out& o, const void* sample, dds_time_t source) noexcept;
 };
 
 }  // namespace omniexec

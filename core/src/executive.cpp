@@ -991,7 +991,7 @@ bool Executive::tick() noexcept {
 
   // Observer (e.g. the DDS bridge): reads the bus, writes nothing the run sees.
   if (m.observer != nullptr) {
-    const TickInfo info{k, m.t, m.last_tick_ns, m.last_wakeup_ns, m.deadline_misses};
+    const TickInfo info{k, m.t, m.last_tick_ns, m.last_wakeup_ns, m.deadline_misses, t_prev};
     m.observer->on_tick(info);
   }
 

@@ -91,6 +91,8 @@ struct TickInfo {
   std::int64_t prev_tick_ns = 0;     ///< compute time of tick k - 1, ns (0 at k = 0)
   std::int64_t wakeup_ns = 0;        ///< paced clocks: wake-up latency of tick k, ns; else 0
   std::int64_t deadline_misses = 0;  ///< paced clocks: misses since start
+  std::int64_t sampled_ns = 0;       ///< CLOCK_MONOTONIC ns when tick k's last task had stepped:
+                                     ///< the bus as on_tick() sees it (every clock)
 };
 
 /// A read-only hook called at the end of every tick on the tick thread

@@ -60,7 +60,10 @@ void run_case(const char* name, bool dds, bool ros2, int ticks, int domain, bool
   const std::string all =
       "dds.topics={state: {rate: 1000}, reference: {rate: 1000}, wrench_est: {rate: 1000}, "
       "actuator_command: {signal: actuator_cmd, rate: 1000}, actuator_state: {rate: 1000}, timing: {rate: 1000}}";
+  // clock: realtime, as a real paced run (the bridge's writer thread plans
+  // its wake-ups from the wall period); the bench paces the ticks itself.
   std::vector<std::string> sets = {"duration=" + std::to_string(ticks / 1000.0 + 1), "expect=[]", "record.enabled=false",
+                                   "clock=realtime", "realtime.lock_memory=false",
                                    "dds.domain=" + std::to_string(domain), all,
                                    std::string("dds.ros2=") + (ros2 ? "true" : "false")};
   PluginLoader loader;

@@ -270,7 +270,7 @@ int run(const std::string& cmd, Options& o) {
     }
   }
   if (cmd == "latency") {
-    std::printf("# one-way latency, writer's dds_write (source timestamp) -> this reader's take, us\n");
+    std::printf("# one-way latency, source timestamp (omniexec: the tick) -> this reader's take, us\n");
     std::printf("%-26s %8s %9s %9s %9s %9s\n", "topic", "samples", "min", "p50", "p99", "max");
     for (auto& s : subs) {
       std::vector<std::int64_t> v = s->latency_ns;  // a copy: sorting keeps received_ns in step
@@ -345,7 +345,7 @@ int main(int argc, char** argv) {
   CLI::App* record = app.add_subcommand("record", "write the received samples of each TOPIC to CSV files");
   record->footer(
       "One file per topic: DIR/<topic with / as _>.csv (omniexec/state -> omniexec_state.csv). Columns:\n"
-      "source_timestamp_ns (the writer's dds_write, CLOCK_REALTIME), reception_ns (this reader's take,\n"
+      "source_timestamp_ns (omniexec: when the tick sampled the bus; CLOCK_REALTIME), reception_ns (this reader's take,\n"
       "CLOCK_REALTIME), then the sample's fields (tick, t, p_WB.x, ...; ROS 2 types: stamp_sec,\n"
       "stamp_nanosec, frame_id, ...). Stops on SIGINT/SIGTERM, --seconds or --count; the files then\n"
       "end with complete rows and the exit status is 0.\n"
@@ -358,10 +358,11 @@ int main(int argc, char** argv) {
   CLI::App* latency = app.add_subcommand("latency", "per TOPIC: one-way latency min, p50, p99, max (us)");
   latency->footer(
       "Measures, per sample, this reader's CLOCK_REALTIME when it takes the sample (right after a waitset\n"
-      "wake-up) minus the sample's source timestamp (Cyclone sets it from the writer's CLOCK_REALTIME at\n"
-      "dds_write). So: the bridge writer thread's dds_write -> serialization -> loopback -> this\n"
-      "process's receive thread -> wake-up -> take. Not included: omniexec's queue between the tick and\n"
-      "its writer thread (up to its 0.5 ms idle sleep). Across hosts it also holds the clocks' offset.\n"
+      "wake-up) minus the sample's source timestamp. omniexec's bridge stamps each sample with the time its\n"
+      "tick sampled the bus (CLOCK_REALTIME), so for its topics this is: the tick -> the bridge's ring ->\n"
+      "its writer thread's dds_write -> serialization -> loopback -> this process's receive thread ->\n"
+      "wake-up -> take. For other writers it starts where they set the timestamp (Cyclone: at dds_write).\n"
+      "Across hosts it also holds the clocks' offset.\n"
       "Stops on SIGINT/SIGTERM, --seconds or --count, then prints the table.\n"
       "Example: omniexec-monitor latency state rt/omniexec/pose --seconds 10");
   common(latency, true, true);

@@ -197,6 +197,14 @@ int run(const RunArgs& args) {
                     static_cast<unsigned long long>(st.written), static_cast<unsigned long long>(st.dropped),
                     st.write_errors ? " (write errors)" : "");
       }
+      const DdsQueueDelay q = dds->queue_delay();
+      if (q.rows > 0) {
+        std::printf("dds: tick -> dds_write delay p50 %.1f us, p99 %.1f us, max %.1f us over %lld rows;"
+                    " writer thread spun %.1f us per row\n",
+                    static_cast<double>(q.p50_ns) * 1e-3, static_cast<double>(q.p99_ns) * 1e-3,
+                    static_cast<double>(q.max_ns) * 1e-3, static_cast<long long>(q.rows),
+                    static_cast<double>(q.spin_ns) * 1e-3 / static_cast<double>(q.rows));
+      }
     }
   }
 #endif
