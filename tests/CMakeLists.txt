@@ -52,6 +52,9 @@ if(OMNIEXEC_BUILD_BENCHMARKS)
     target_compile_definitions(dds_tick_bench PRIVATE OMNIEXEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(dds_tick_bench omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
       omniexec_plugin_omni_static)
+    # A bare Cyclone C-API writer of omniexec/state: the one-way latency floor (tools/dds-latency).
+    add_executable(dds_bare_writer bench/dds_bare_writer.cpp)
+    target_link_libraries(dds_bare_writer PRIVATE omniexec_dds omniexec_dds_types)
   endif()
 endif()
 omniexec_core_test(realtime_test SOURCES realtime_test.cpp LABELS "realtime")
