@@ -425,6 +425,19 @@ TEST(DdsBridge, RefusesBadTopics) {
     Executive exec(sc, loader);
     EXPECT_THROW(DdsBridge(exec, sc.dds, sc.file), ScenarioError);
   }
+  {
+    // One ring carries every topic, with a 64-bit mask of the due ones.
+    std::string many = "dds.topics={";
+    for (int i = 0; i < 65; ++i) many += (i ? ", s" : "s") + std::to_string(i) + ": {signal: state}";
+    Scenario sc = load_scenario(scen, {many + "}"});
+    Executive exec(sc, loader);
+    try {
+      DdsBridge b(exec, sc.dds, sc.file);
+      FAIL() << "expected a refusal";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 64 DDS topics in one run"), std::string::npos) << e.what();
+    }
+  }
   EXPECT_THROW(load_scenario(scen, {"dds.topics={events: {}}"}), ScenarioError);
   EXPECT_THROW(load_scenario(scen, {"dds.domain=999"}), ScenarioError);
 }
