@@ -14,6 +14,7 @@
 #include <time.h>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <new>
 #include <vector>
 
@@ -372,6 +373,44 @@ TEST(DdsBridge, SourceTimestampIsTheTicksSampleTime) {
   EXPECT_EQ(state_pushed, static_cast<std::uint64_t>(kTicks));
   EXPECT_EQ(bridge.queue_delay().rows, kTicks);
   dds_delete(pp);
+}
+
+// Cyclone takes one configuration per domain and process: a dds.config that
+// differs from the one a dds_joystick task already brought up on the same
+// domain would be ignored without a word, so the bridge refuses it, naming
+// both; the same file, or another domain, is accepted.
+TEST(DdsBridge, RefusesAConfigTheDomainCannotTake) {
+  use_loopback();
+  const auto dir = test::temp_dir("dds_config_clash");
+  const std::string a = (dir / "a.xml").string(), b = (dir / "b.xml").string();
+  std::filesystem::copy_file(test::source_path("core/dds/loopback.xml"), a,
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(test::source_path("core/dds/loopback.xml"), b,
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string scen = test::source_path("scenarios/remote_joystick.yaml");
+  const std::string dom = std::to_string(kDomain + 5);
+  PluginLoader loader;
+  {
+    Scenario sc = load_scenario(scen, {"tasks.joystick.params.domain=" + dom, "tasks.joystick.params.config=" + a,
+                                       "dds.domain=" + dom, "dds.config=" + b});
+    Executive exec(sc, loader);
+    try {
+      DdsBridge bridge(exec, sc.dds, sc.file);
+      FAIL() << "expected a refusal";
+    } catch (const ScenarioError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("dds.config: '" + b + "' cannot apply: DDS domain " + dom), std::string::npos) << what;
+      EXPECT_NE(what.find("CYCLONEDDS_URI=file://" + a), std::string::npos) << what;
+    }
+  }
+  {
+    Scenario sc = load_scenario(scen, {"tasks.joystick.params.domain=" + dom, "tasks.joystick.params.config=" + a,
+                                       "dds.domain=" + dom, "dds.config=" + a});
+    Executive exec(sc, loader);
+    DdsBridge bridge(exec, sc.dds, sc.file);
+    EXPECT_EQ(bridge.cyclone_uri(), "file://" + a);
+  }
+  use_loopback();
 }
 
 TEST(DdsMonitor, EchoesAndCountsStateFromARun) {

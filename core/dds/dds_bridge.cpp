@@ -335,8 +335,20 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   };
 
   // Cyclone configuration: dds.config > the user's CYCLONEDDS_URI > loopback.xml.
+  // Cyclone reads it once per domain and process: when this process already
+  // has a participant on the domain (a dds_joystick task), that one's
+  // configuration is in force, and a different dds.config would be ignored.
   if (!config.config.empty()) {
     uri_ = "file://" + config.config;
+    const char* env = std::getenv("CYCLONEDDS_URI");
+    if (dds_lookup_participant(static_cast<dds_domainid_t>(config.domain), nullptr, 0) > 0 && env != nullptr &&
+        uri_ != env) {
+      fail("", "dds.config",
+           "'" + config.config + "' cannot apply: DDS domain " + std::to_string(config.domain) +
+               " already runs in this process with CYCLONEDDS_URI=" + env +
+               " (a dds_joystick task's; Cyclone takes one configuration per domain and process): give both "
+               "the same file, or the bridge another dds.domain");
+    }
     setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
   } else if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {
     uri_ = env;

@@ -382,6 +382,17 @@ class DdsJoystick final : public Task {
       if (!fs::is_regular_file(p, ec))
         throw ConfigError("config = '" + file + "': no such file (" + p.lexically_normal().string() + ")");
       uri_ = "file://" + fs::absolute(p, ec).lexically_normal().string();
+      // Cyclone reads its configuration once per domain and process: with a
+      // participant already on the domain (the DDS bridge, another
+      // dds_joystick), a different file would be ignored.
+      const char* env = std::getenv("CYCLONEDDS_URI");
+      const auto domain = static_cast<dds_domainid_t>(params.get_int("domain"));
+      if (dds_lookup_participant(domain, nullptr, 0) > 0 && env != nullptr && uri_ != env) {
+        throw ConfigError("config = '" + file + "' cannot apply: DDS domain " + std::to_string(domain) +
+                          " already runs in this process with CYCLONEDDS_URI=" + env +
+                          " (Cyclone takes one configuration per domain and process): give the same file, or "
+                          "another domain");
+      }
       setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
       return;
     }

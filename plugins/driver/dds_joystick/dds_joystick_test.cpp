@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <thread>
@@ -174,6 +175,20 @@ TEST(DdsJoystick, RefusesBadParameters) {
           "sticks_topic and feedback_topic are both 'omniexec/joystick/sticks'");
   refused(params(kDomain, "failsafe_timeout: 0"), "failsafe_timeout");
   refused(params(kDomain, "domain: 231"), "domain");
+  {
+    // A domain already running in this process (here a participant under
+    // loopback.xml; in a run, the DDS bridge) cannot take another file:
+    // Cyclone reads its configuration once per domain and process.
+    const std::string other = (std::filesystem::temp_directory_path() / "dds_joystick_other.xml").string();
+    std::filesystem::copy_file(OMNIEXEC_DDS_LOOPBACK_XML, other, std::filesystem::copy_options::overwrite_existing);
+    const dds_entity_t pp = dds_create_participant(kDomain + 9, nullptr, nullptr);
+    ASSERT_GT(pp, 0);
+    refused(params(kDomain + 9, "config: " + other),
+            "config = '" + other + "' cannot apply: DDS domain " + std::to_string(kDomain + 9) +
+                " already runs in this process with CYCLONEDDS_URI=file://" OMNIEXEC_DDS_LOOPBACK_XML);
+    dds_delete(pp);
+    use_loopback();
+  }
 }
 
 TEST(DdsJoystick, MalformedSamplesAreRejectedCountedAndNeverReachTheSticks) {
