@@ -183,6 +183,7 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
   const dds_entity_t ref_rd = ros_reader(pp, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/omniexec/reference");
   const dds_entity_t wr_rd =
       ros_reader(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, "rt/omniexec/wrench_est");
+  const dds_entity_t clock_rd = ros_reader(pp, &rosgraph_msgs_msg_dds__Clock__desc, "rt/clock");
   // dds.wait_for_readers waits for a reader on every topic, the native ones too.
   std::vector<dds_entity_t> native;
   for (auto [desc, name] : {std::pair{&omniexec_dds_State_desc, "omniexec/state"},
@@ -200,7 +201,8 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
 
   const auto out = test::temp_dir("dds_ros2_run");
   const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", out.string(),
-                                "--set", "dds.ros2=true", "--set", "dds.domain=" + std::to_string(kDomain),
+                                "--set", "dds.ros2=true", "--set", "dds.ros2_clock=true",
+                                "--set", "dds.domain=" + std::to_string(kDomain),
                                 "--set", "dds.wait_for_readers=1", "--set", "record.rate=1000",
                                 // Paced at 5x real time (20 s in 4 s): in simulated time the writer
                                 // thread bursts at 20x, and a keep-last-10 reliable writer then loses
@@ -227,6 +229,7 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
   EXPECT_EQ(written("rt/omniexec/twist"), written("omniexec/state"));
   EXPECT_EQ(written("rt/omniexec/reference"), 2001);
   EXPECT_EQ(written("rt/omniexec/wrench_est"), 2001);
+  EXPECT_EQ(written("rt/clock"), written("omniexec/state"));  // once per row: state is on every tick
 
   // Discovery data of the child's writers: exact ROS 2 names, reliable, volatile.
   std::map<std::string, std::string> types;
@@ -249,12 +252,13 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
     }
     if (n > 0) dds_return_loan(pubs, ptrs, n);
   }
-  // Our own readers are not in DCPSPublication; the child's four writers are.
+  // Our own readers are not in DCPSPublication; the child's five writers are.
   const std::map<std::string, std::string> want = {
       {"rt/omniexec/pose", "geometry_msgs::msg::dds_::PoseStamped_"},
       {"rt/omniexec/twist", "geometry_msgs::msg::dds_::TwistStamped_"},
       {"rt/omniexec/reference", "geometry_msgs::msg::dds_::PoseStamped_"},
-      {"rt/omniexec/wrench_est", "geometry_msgs::msg::dds_::WrenchStamped_"}};
+      {"rt/omniexec/wrench_est", "geometry_msgs::msg::dds_::WrenchStamped_"},
+      {"rt/clock", "rosgraph_msgs::msg::dds_::Clock_"}};
   EXPECT_EQ(types, want);
   for (const auto& [name, type] : want) {
     EXPECT_EQ(reliability[name], DDS_RELIABILITY_RELIABLE) << name;
@@ -349,6 +353,18 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
     if (k > 13000 && k < 14000) saw_push = saw_push || std::hypot(w.a[0], w.a[1], w.a[2]) > 4.0;
   }
   EXPECT_TRUE(saw_push) << "the 5 N push during [12, 14) s in rt/omniexec/wrench_est";
+  // rt/clock: the simulated time of the rows, in order, on 1 kHz ticks.
+  const auto clocks = take_all<rosgraph_msgs_msg_dds__Clock_, std::int64_t>(clock_rd, [](const auto& c) {
+    return static_cast<std::int64_t>(c.clock.sec) * 1000000000 + c.clock.nanosec;
+  });
+  EXPECT_GT(clocks.size(), 20001u / 4);
+  prev = -1;
+  for (const std::int64_t ns : clocks) {
+    const std::int64_t k = tick_of(ns);
+    EXPECT_GT(k, prev) << "rt/clock in order";
+    prev = k;
+  }
+  EXPECT_LE(prev, 20000);
   dds_delete(pp);
 }
 
@@ -542,6 +558,12 @@ TEST(DdsRos2, Refusals) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("dds.ros2: expected true or false, got 'maybe'"), std::string::npos)
         << e.what();
+  }
+  try {
+    load_scenario(test::source_path("scenarios/hover_step.yaml"), {"dds.ros2_clock=true"});
+    FAIL() << "expected a refusal";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("dds.ros2_clock: needs dds.ros2: true"), std::string::npos) << e.what();
   }
 }
 

@@ -221,6 +221,7 @@ struct DdsBridge::Impl {
         due &= due - 1;
         write(*topics[static_cast<std::size_t>(i)], tick, t, source);
       }
+      if (ros2) ros2->write_clock(t, source);  // dds.ros2_clock: rt/clock once per row
       ++n;
     }
     return n + drain_events();
@@ -455,6 +456,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   if (config.ros2) {
     try {
       m.ros2 = std::make_unique<Ros2Topics>(m.participant);
+      if (config.ros2_clock) m.ros2->add_clock(where);
       for (auto& tp : m.topics) {
         SignalType ty{};
         if (tp->signal != "timing" && exec.signal_type(tp->signal, ty)) {

@@ -14,6 +14,7 @@ constexpr const char* kPoseStamped = "geometry_msgs::msg::dds_::PoseStamped_";
 constexpr const char* kTwistStamped = "geometry_msgs::msg::dds_::TwistStamped_";
 constexpr const char* kWrenchStamped = "geometry_msgs::msg::dds_::WrenchStamped_";
 constexpr const char* kJoy = "sensor_msgs::msg::dds_::Joy_";
+constexpr const char* kClockTopic = "rt/clock";
 
 // Joy layout (README.md): axes = left x, y, right x, y, body roll, pitch (rad);
 // buttons = [valid].
@@ -74,7 +75,44 @@ std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType ty
   }
 }
 
+// ROS 2's default QoS profile (rmw_qos_profile_default): reliable, keep-last
+// 10, volatile. Every ROS 2 subscription (default, sensor-data or clock
+// profile) matches it. A keep-last writer in Cyclone never blocks on slow
+// readers (the watermarks apply to keep-all); max_blocking_time bounds the rest.
+static dds_qos_t* ros2_default_qos() {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  return qos;
+}
+
 Ros2Topics::Ros2Topics(dds_entity_t participant) : participant_(participant) {}
+
+void Ros2Topics::add_clock(const std::string& where) {
+  const dds_entity_t topic =
+      dds_create_topic(participant_, &rosgraph_msgs_msg_dds__Clock__desc, kClockTopic, nullptr, nullptr);
+  dds_entity_t writer = topic;
+  if (topic > 0) {
+    dds_qos_t* qos = ros2_default_qos();
+    writer = dds_create_writer(participant_, topic, qos, nullptr);
+    dds_delete_qos(qos);
+  }
+  if (writer < 0) {
+    throw ScenarioError(where + ": dds.ros2_clock: cannot create the ROS 2 topic '" + std::string(kClockTopic) +
+                        "': " + dds_strretcode(writer));
+  }
+  clock_writer_ = writer;
+}
+
+void Ros2Topics::write_clock(double t, dds_time_t source) noexcept {
+  if (clock_writer_ == 0) return;
+  clock_rows_.fetch_add(1, std::memory_order_relaxed);
+  rosgraph_msgs_msg_dds__Clock_ c{};
+  ros2_stamp(t, c.clock.sec, c.clock.nanosec);
+  if (dds_write_ts(clock_writer_, &c, source) < 0) clock_errors_.fetch_add(1, std::memory_order_relaxed);
+  else clock_written_.fetch_add(1, std::memory_order_relaxed);
+}
 Ros2Topics::~Ros2Topics() = default;
 
 Ros2Mirror* Ros2Topics::add(const std::string& key, SignalType type, const std::string& where) {
@@ -90,14 +128,7 @@ Ros2Mirror* Ros2Topics::add(const std::string& key, SignalType type, const std::
       }
     }
   }
-  // ROS 2's default QoS profile (rmw_qos_profile_default): reliable, keep-last
-  // 10, volatile. Every ROS 2 subscription (default or sensor-data profile)
-  // matches it. A keep-last writer in Cyclone never blocks on slow readers
-  // (the watermarks apply to keep-all); max_blocking_time bounds the rest.
-  dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
-  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  dds_qos_t* qos = ros2_default_qos();
   auto mirror = std::make_unique<Ros2Mirror>();
   mirror->type_ = type;
   mirror->key_ = key;
@@ -143,6 +174,15 @@ std::vector<DdsTopicStats> Ros2Topics::stats() const {
       s.write_errors = o->errors.load();
       out.push_back(s);
     }
+  }
+  if (clock_writer_ != 0) {
+    DdsTopicStats s;
+    s.topic = kClockTopic;
+    s.signal = "t";
+    s.pushed = clock_rows_.load();
+    s.written = clock_written_.load();
+    s.write_errors = clock_errors_.load();
+    out.push_back(s);
   }
   return out;
 }

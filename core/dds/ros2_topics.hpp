@@ -15,6 +15,7 @@
 //   omniexec/K (wrench)            rt/omniexec/K               geometry_msgs/WrenchStamped ("world" or "base_link")
 //   omniexec/K (sticks)            rt/omniexec/K               sensor_msgs/Joy            (frame "joystick")
 // Other signal types (actuator command/state, timing, ...) have no mirror.
+// With dds.ros2_clock also rt/clock (rosgraph_msgs/Clock): t_k once per row.
 //
 // Conversions (writer thread): quaternion (w, x, y, z) -> ROS (x, y, z, w);
 // twist expressed in B: linear = R_WB^T v_WB_W, angular = w_WB_B; stamp =
@@ -71,7 +72,14 @@ class Ros2Topics {
   /// already taken by another mirror or an entity cannot be created.
   Ros2Mirror* add(const std::string& key, SignalType type, const std::string& where);
 
-  /// True when every mirror writer has at least `readers` matched readers.
+  /// dds.ros2_clock: create the writer of rt/clock (rosgraph_msgs/Clock,
+  /// the simulated time, for ROS 2 nodes with use_sim_time). Throws ScenarioError.
+  void add_clock(const std::string& where);
+  /// Writer thread: publish t (s, simulated) on rt/clock, if added. noexcept.
+  void write_clock(double t, dds_time_t source) noexcept;
+
+  /// True when every mirror writer has at least `readers` matched readers
+  /// (rt/clock is not waited for: a ROS 2 graph without use_sim_time never reads it).
   bool matched(int readers) const;
   /// Per ROS 2 writer: pushed = rows handed to the mirror, written, write_errors.
   std::vector<DdsTopicStats> stats() const;
@@ -79,6 +87,8 @@ class Ros2Topics {
  private:
   dds_entity_t participant_;
   std::vector<std::unique_ptr<Ros2Mirror>> mirrors_;
+  dds_entity_t clock_writer_ = 0;  // rt/clock, or 0
+  std::atomic<std::uint64_t> clock_rows_{0}, clock_written_{0}, clock_errors_{0};
 };
 
 /// The mirror of one native topic: one or two ROS 2 writers.

@@ -614,8 +614,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const YAML::Node& dn = r["dds"];
     if (present(dn)) {
       if (!dn.IsMap()) loc.fail(dn, "dds", "expected a map {enabled, domain, topics, config}");
-      check_keys(loc, dn, "dds", {"enabled", "domain", "topics", "config", "wait_for_readers", "wait_timeout", "ros2"});
+      check_keys(loc, dn, "dds",
+                 {"enabled", "domain", "topics", "config", "wait_for_readers", "wait_timeout", "ros2", "ros2_clock"});
       if (present(dn["ros2"])) d.ros2 = read_bool(loc, dn["ros2"], "dds.ros2");
+      if (present(dn["ros2_clock"])) {
+        d.ros2_clock = read_bool(loc, dn["ros2_clock"], "dds.ros2_clock");
+        if (d.ros2_clock && !d.ros2) loc.fail(dn["ros2_clock"], "dds.ros2_clock", "needs dds.ros2: true");
+      }
       if (present(dn["wait_for_readers"])) {
         d.wait_for_readers = read_int(loc, dn["wait_for_readers"], "dds.wait_for_readers");
         if (d.wait_for_readers < 0) loc.fail(dn["wait_for_readers"], "dds.wait_for_readers", "must be >= 0");

@@ -142,6 +142,7 @@ struct DdsConfig {
   std::int64_t wait_for_readers = 0;  ///< before the first tick, wait for this many readers per topic
   double wait_timeout_s = 10;    ///< ... at most this long (then run anyway, with a warning)
   bool ros2 = false;             ///< also publish ROS 2 mirrors (rt/omniexec/..., core/dds/ros2_topics.hpp)
+  bool ros2_clock = false;       ///< with ros2: also publish rt/clock (rosgraph_msgs/Clock, simulated time)
   std::string where;
 };
 

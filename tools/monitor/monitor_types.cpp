@@ -276,6 +276,25 @@ std::map<std::string, MonitorType> make_types() {
     };
     add(std::move(m));
   }
+  {
+    MonitorType m;
+    m.name = "rosgraph_msgs::msg::dds_::Clock_";
+    m.desc = &rosgraph_msgs_msg_dds__Clock__desc;
+    m.reliable = true;
+    m.columns = {"clock_sec", "clock_nanosec"};
+    m.csv = [](const void* v, std::string& out) {
+      const auto* s = static_cast<const rosgraph_msgs_msg_dds__Clock_*>(v);
+      cell(out, static_cast<long long>(s->clock.sec));
+      cell(out, static_cast<long long>(s->clock.nanosec));
+    };
+    m.echo = [](const void* v, std::string& out) {
+      const auto* s = static_cast<const rosgraph_msgs_msg_dds__Clock_*>(v);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "clock %" PRId32 ".%09" PRIu32, s->clock.sec, s->clock.nanosec);
+      out += buf;
+    };
+    add(std::move(m));
+  }
   return t;
 }
 
