@@ -201,7 +201,7 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
 
   const auto out = test::temp_dir("dds_ros2_run");
   const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", out.string(),
-                                "--set", "dds.ros2=true", "--set", "dds.ros2_clock=true",
+                                "--set", "dds.ros2={clock: true}",
                                 "--set", "dds.domain=" + std::to_string(kDomain),
                                 "--set", "dds.wait_for_readers=1", "--set", "record.rate=1000",
                                 // Paced at 5x real time (20 s in 4 s): in simulated time the writer
@@ -559,12 +559,79 @@ TEST(DdsRos2, Refusals) {
     EXPECT_NE(std::string(e.what()).find("dds.ros2: expected true or false, got 'maybe'"), std::string::npos)
         << e.what();
   }
-  try {
-    load_scenario(test::source_path("scenarios/hover_step.yaml"), {"dds.ros2_clock=true"});
-    FAIL() << "expected a refusal";
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("dds.ros2_clock: needs dds.ros2: true"), std::string::npos) << e.what();
+  auto refused = [](const std::string& set, const std::string& want) {
+    try {
+      load_scenario(test::source_path("scenarios/hover_step.yaml"), {set});
+      ADD_FAILURE() << "accepted " << set;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  };
+  refused("dds.ros2={enabled: false, clock: true}", "dds.ros2.clock: needs the mirrors on");
+  refused("dds.ros2={prefix: omniexec}", "dds.ros2.prefix: 'omniexec' is not a ROS 2 name");
+  refused("dds.ros2={prefix: /uav1/}", "dds.ros2.prefix: '/uav1/' is not a ROS 2 name");
+  refused("dds.ros2={prefix: /uav1//omniexec}", "is not a ROS 2 name");
+  refused("dds.ros2={prefix: /1uav}", "is not a ROS 2 name");
+  refused("dds.ros2={prefix: /uav-1}", "is not a ROS 2 name");
+  refused("dds.ros2={frames: {world: /map}}", "dds.ros2.frames.world: '/map' is not a frame id");
+  refused("dds.ros2={frames: {body: ''}}", "dds.ros2.frames.body: '' is not a frame id");
+  refused("dds.ros2={frames: {odom: odom}}", "odom");
+  refused("dds.ros2={colour: red}", "colour");
+  const Scenario ok = load_scenario(test::source_path("scenarios/hover_step.yaml"),
+                                    {"dds.ros2={prefix: /uav1/omniexec, frames: {world: map, body: uav1/base_link}}"});
+  EXPECT_TRUE(ok.dds.ros2.enabled);
+  EXPECT_FALSE(ok.dds.ros2.clock);
+  EXPECT_EQ(ok.dds.ros2.prefix, "/uav1/omniexec");
+  EXPECT_EQ(ok.dds.ros2.world_frame, "map");
+  EXPECT_EQ(ok.dds.ros2.body_frame, "uav1/base_link");
+  EXPECT_EQ(ok.dds.ros2.joystick_frame, "joystick");
+  EXPECT_TRUE(load_scenario(test::source_path("scenarios/hover_step.yaml"), {"dds.ros2=true"}).dds.ros2.enabled);
+}
+
+// dds.ros2.prefix and dds.ros2.frames: the names and frame ids a second
+// vehicle on the same ROS graph needs, on real writers read by a reader of
+// its own IDL copy.
+TEST(DdsRos2, PrefixAndFrameIdsAreConfigurable) {
+  use_loopback();
+  const auto names = ros2_topics_for("state", SignalType::State, "/uav1/omniexec");
+  ASSERT_EQ(names.size(), 2u);
+  EXPECT_EQ(names[0].topic, "rt/uav1/omniexec/pose");
+  EXPECT_EQ(names[1].topic, "rt/uav1/omniexec/twist");
+  EXPECT_EQ(ros2_topics_for("wrench_est", SignalType::Wrench, "/uav1")[0].topic, "rt/uav1/wrench_est");
+  const dds_entity_t pp = dds_create_participant(kDomain + 3, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Ros2Config cfg;
+  cfg.enabled = true;
+  cfg.prefix = "/uav1/omniexec";
+  cfg.world_frame = "map";
+  cfg.body_frame = "uav1/base_link";
+  Ros2Topics ros2(pp, cfg);
+  Ros2Mirror* state = ros2.add("state", SignalType::State, "test");
+  ASSERT_NE(state, nullptr);
+  const dds_entity_t pose_rd = ros_reader(pp, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/uav1/omniexec/pose");
+  const dds_entity_t twist_rd = ros_reader(pp, &geometry_msgs_msg_dds__TwistStamped__desc, "rt/uav1/omniexec/twist");
+  for (int i = 0; i < 200 && !ros2.matched(1); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(ros2.matched(1));
+  // State: p, q (w x y z), v_W, w_B.
+  const double s[13] = {1, 2, 3, 1, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.1};
+  state->write(0.25, s, dds_time());
+  std::vector<Pose> poses;
+  std::vector<std::string> twist_frames;
+  for (int i = 0; i < 200 && (poses.empty() || twist_frames.empty()); ++i) {
+    for (auto& p : take_all<geometry_msgs_msg_dds__PoseStamped_, Pose>(pose_rd, to_pose)) poses.push_back(p);
+    for (auto& f : take_all<geometry_msgs_msg_dds__TwistStamped_, std::string>(
+             twist_rd, [](const auto& t) { return std::string(t.header.frame_id ? t.header.frame_id : ""); })) {
+      twist_frames.push_back(f);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_EQ(poses[0].frame, "map");
+  EXPECT_EQ(poses[0].ns, 250000000);
+  EXPECT_NEAR(poses[0].p[2], 3.0, kTol);
+  ASSERT_EQ(twist_frames.size(), 1u);
+  EXPECT_EQ(twist_frames[0], "uav1/base_link");
+  dds_delete(pp);
 }
 
 }  // namespace

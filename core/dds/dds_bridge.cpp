@@ -221,7 +221,7 @@ struct DdsBridge::Impl {
         due &= due - 1;
         write(*topics[static_cast<std::size_t>(i)], tick, t, source);
       }
-      if (ros2) ros2->write_clock(t, source);  // dds.ros2_clock: rt/clock once per row
+      if (ros2) ros2->write_clock(t, source);  // dds.ros2.clock: rt/clock once per row
       ++n;
     }
     return n + drain_events();
@@ -453,10 +453,10 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   dds_delete_qos(data_qos);
 
   // dds.ros2: ROS 2 mirrors of the topics that have a ROS 2 mapping.
-  if (config.ros2) {
+  if (config.ros2.enabled) {
     try {
-      m.ros2 = std::make_unique<Ros2Topics>(m.participant);
-      if (config.ros2_clock) m.ros2->add_clock(where);
+      m.ros2 = std::make_unique<Ros2Topics>(m.participant, config.ros2);
+      if (config.ros2.clock) m.ros2->add_clock(where);
       for (auto& tp : m.topics) {
         SignalType ty{};
         if (tp->signal != "timing" && exec.signal_type(tp->signal, ty)) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "ros2_msgs.h"
 #include "scenario.hpp"
@@ -60,13 +61,14 @@ void ros2_stamp(double t, std::int32_t& sec, std::uint32_t& nanosec) noexcept {
   nanosec = static_cast<std::uint32_t>(ns % 1000000000LL);
 }
 
-std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType type) {
-  const std::string base = "rt/omniexec/" + key;
+std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType type, const std::string& prefix) {
+  const std::string root = "rt" + prefix;  // "/omniexec" -> "rt/omniexec"
+  const std::string base = root + "/" + key;
   switch (type) {
     case SignalType::State: {
-      // The vehicle state is the main topic: rt/omniexec/pose and rt/omniexec/twist.
-      const std::string prefix = key == "state" ? std::string("rt/omniexec/") : base + "/";
-      return {{prefix + "pose", kPoseStamped}, {prefix + "twist", kTwistStamped}};
+      // The vehicle state is the main topic: <prefix>/pose and <prefix>/twist.
+      const std::string p = key == "state" ? root + "/" : base + "/";
+      return {{p + "pose", kPoseStamped}, {p + "twist", kTwistStamped}};
     }
     case SignalType::Reference: return {{base, kPoseStamped}};
     case SignalType::Wrench: return {{base, kWrenchStamped}};
@@ -87,7 +89,8 @@ static dds_qos_t* ros2_default_qos() {
   return qos;
 }
 
-Ros2Topics::Ros2Topics(dds_entity_t participant) : participant_(participant) {}
+Ros2Topics::Ros2Topics(dds_entity_t participant, Ros2Config config)
+    : participant_(participant), config_(std::move(config)) {}
 
 void Ros2Topics::add_clock(const std::string& where) {
   const dds_entity_t topic =
@@ -99,7 +102,7 @@ void Ros2Topics::add_clock(const std::string& where) {
     dds_delete_qos(qos);
   }
   if (writer < 0) {
-    throw ScenarioError(where + ": dds.ros2_clock: cannot create the ROS 2 topic '" + std::string(kClockTopic) +
+    throw ScenarioError(where + ": dds.ros2.clock: cannot create the ROS 2 topic '" + std::string(kClockTopic) +
                         "': " + dds_strretcode(writer));
   }
   clock_writer_ = writer;
@@ -116,7 +119,7 @@ void Ros2Topics::write_clock(double t, dds_time_t source) noexcept {
 Ros2Topics::~Ros2Topics() = default;
 
 Ros2Mirror* Ros2Topics::add(const std::string& key, SignalType type, const std::string& where) {
-  const auto names = ros2_topics_for(key, type);
+  const auto names = ros2_topics_for(key, type, config_.prefix);
   if (names.empty()) return nullptr;
   for (const auto& n : names) {
     for (const auto& m : mirrors_) {
@@ -132,6 +135,7 @@ Ros2Mirror* Ros2Topics::add(const std::string& key, SignalType type, const std::
   auto mirror = std::make_unique<Ros2Mirror>();
   mirror->type_ = type;
   mirror->key_ = key;
+  mirror->frames_ = &config_;
   for (const auto& n : names) {
     auto out = std::make_unique<Ros2Mirror::Out>();
     out->name = n;
@@ -199,12 +203,12 @@ void Ros2Mirror::write(double t, const double* d, dds_time_t source) noexcept {
       State s;
       std::memcpy(static_cast<void*>(&s), d, sizeof s);
       geometry_msgs_msg_dds__PoseStamped_ pose{};
-      fill_header(pose.header, t, kRos2WorldFrame);
+      fill_header(pose.header, t, frames_->world_frame.c_str());
       fill_pose(pose.pose, s.p_WB, s.q_WB);
       put(*outs_[0], &pose, source);
       // Twist expressed in B (nav_msgs/Odometry's convention for the body twist).
       geometry_msgs_msg_dds__TwistStamped_ tw{};
-      fill_header(tw.header, t, kRos2BodyFrame);
+      fill_header(tw.header, t, frames_->body_frame.c_str());
       double v_B[3];
       rotate_to_body(s.q_WB, s.v_WB_W, v_B);
       tw.twist.linear = {v_B[0], v_B[1], v_B[2]};
@@ -216,7 +220,7 @@ void Ros2Mirror::write(double t, const double* d, dds_time_t source) noexcept {
       Reference r;
       std::memcpy(static_cast<void*>(&r), d, sizeof r);
       geometry_msgs_msg_dds__PoseStamped_ pose{};
-      fill_header(pose.header, t, kRos2WorldFrame);
+      fill_header(pose.header, t, frames_->world_frame.c_str());
       fill_pose(pose.pose, r.p_WB, r.q_WB);
       put(*outs_[0], &pose, source);
       break;
@@ -225,7 +229,7 @@ void Ros2Mirror::write(double t, const double* d, dds_time_t source) noexcept {
       Wrench w;
       std::memcpy(static_cast<void*>(&w), d, sizeof w);
       geometry_msgs_msg_dds__WrenchStamped_ ws{};
-      fill_header(ws.header, t, w.frame == 1.0 ? kRos2BodyFrame : kRos2WorldFrame);
+      fill_header(ws.header, t, (w.frame == 1.0 ? frames_->body_frame : frames_->world_frame).c_str());
       ws.wrench.force = {w.f[0], w.f[1], w.f[2]};
       ws.wrench.torque = {w.tau[0], w.tau[1], w.tau[2]};
       put(*outs_[0], &ws, source);
@@ -239,7 +243,7 @@ void Ros2Mirror::write(double t, const double* d, dds_time_t source) noexcept {
                               static_cast<float>(s.body[0]),  static_cast<float>(s.body[1])};
       std::int32_t buttons[kJoyButtons] = {s.valid != 0.0 ? 1 : 0};
       sensor_msgs_msg_dds__Joy_ joy{};
-      fill_header(joy.header, t, kRos2JoystickFrame);
+      fill_header(joy.header, t, frames_->joystick_frame.c_str());
       joy.axes._maximum = joy.axes._length = kJoyAxes;
       joy.axes._buffer = axes;
       joy.axes._release = false;

@@ -7,15 +7,16 @@
 // them ("rt/" + the ROS topic). It runs on the bridge's writer thread only:
 // the tick side is unchanged.
 //
-//   native topic (signal type)     ROS 2 topic                 ROS 2 type
-//   omniexec/state (state)         rt/omniexec/pose            geometry_msgs/PoseStamped  (frame "world")
-//                                  rt/omniexec/twist           geometry_msgs/TwistStamped (frame "base_link")
-//   omniexec/K (state, K != state) rt/omniexec/K/pose, .../K/twist
-//   omniexec/K (reference)         rt/omniexec/K               geometry_msgs/PoseStamped  (frame "world")
-//   omniexec/K (wrench)            rt/omniexec/K               geometry_msgs/WrenchStamped ("world" or "base_link")
-//   omniexec/K (sticks)            rt/omniexec/K               sensor_msgs/Joy            (frame "joystick")
+//   native topic (signal type)     ROS 2 topic (P = dds.ros2.prefix, default /omniexec)
+//   omniexec/state (state)         rt P/pose            geometry_msgs/PoseStamped  (frame "world")
+//                                  rt P/twist           geometry_msgs/TwistStamped (frame "base_link")
+//   omniexec/K (state, K != state) rt P/K/pose, rt P/K/twist
+//   omniexec/K (reference)         rt P/K               geometry_msgs/PoseStamped  (frame "world")
+//   omniexec/K (wrench)            rt P/K               geometry_msgs/WrenchStamped ("world" or "base_link")
+//   omniexec/K (sticks)            rt P/K               sensor_msgs/Joy            (frame "joystick")
+// (frame ids: dds.ros2.frames)
 // Other signal types (actuator command/state, timing, ...) have no mirror.
-// With dds.ros2_clock also rt/clock (rosgraph_msgs/Clock): t_k once per row.
+// With dds.ros2.clock also rt/clock (rosgraph_msgs/Clock): t_k once per row.
 //
 // Conversions (writer thread): quaternion (w, x, y, z) -> ROS (x, y, z, w);
 // twist expressed in B: linear = R_WB^T v_WB_W, angular = w_WB_B; stamp =
@@ -36,10 +37,10 @@
 
 namespace omniexec {
 
-/// header.frame_id values of the ROS 2 mirrors.
-inline constexpr const char* kRos2WorldFrame = "world";      ///< W: world, z up (ENU-like, REP 103)
-inline constexpr const char* kRos2BodyFrame = "base_link";   ///< B: body, FLU
-inline constexpr const char* kRos2JoystickFrame = "joystick";  ///< C: joystick body
+/// The default ROS name prefix of the mirrors (dds.ros2.prefix); the
+/// default frame ids are Ros2Config's: "world" (W, z up: ENU-like, REP 103),
+/// "base_link" (B, FLU), "joystick" (the joystick's body).
+inline constexpr const char* kRos2DefaultPrefix = "/omniexec";
 
 /// One ROS 2 topic a mirror writes: DDS topic name and DDS type name.
 struct Ros2TopicName {
@@ -48,8 +49,10 @@ struct Ros2TopicName {
 };
 
 /// The ROS 2 topics for the native topic `omniexec/<key>` of signal type
-/// `type`; empty when the type has no ROS 2 mapping.
-std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType type);
+/// `type` under the ROS name prefix `prefix` (e.g. "/omniexec" -> DDS topic
+/// "rt/omniexec/pose"); empty when the type has no ROS 2 mapping.
+std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType type,
+                                           const std::string& prefix = kRos2DefaultPrefix);
 
 /// Simulated time t (s, >= 0) as builtin_interfaces/Time (sec, nanosec),
 /// rounded to the nearest nanosecond.
@@ -61,7 +64,8 @@ class Ros2Mirror;
 /// Ros2Mirror::write(). The entities belong to the participant (deleted with it).
 class Ros2Topics {
  public:
-  explicit Ros2Topics(dds_entity_t participant);
+  /// `config`: prefix and frame ids (dds.ros2; its enabled and clock are the bridge's to act on).
+  explicit Ros2Topics(dds_entity_t participant, Ros2Config config = {});
   ~Ros2Topics();
   Ros2Topics(const Ros2Topics&) = delete;
   Ros2Topics& operator=(const Ros2Topics&) = delete;
@@ -72,7 +76,7 @@ class Ros2Topics {
   /// already taken by another mirror or an entity cannot be created.
   Ros2Mirror* add(const std::string& key, SignalType type, const std::string& where);
 
-  /// dds.ros2_clock: create the writer of rt/clock (rosgraph_msgs/Clock,
+  /// dds.ros2.clock: create the writer of rt/clock (rosgraph_msgs/Clock,
   /// the simulated time, for ROS 2 nodes with use_sim_time). Throws ScenarioError.
   void add_clock(const std::string& where);
   /// Writer thread: publish t (s, simulated) on rt/clock, if added. noexcept.
@@ -86,6 +90,7 @@ class Ros2Topics {
 
  private:
   dds_entity_t participant_;
+  Ros2Config config_;  // the mirrors' frame ids point into it
   std::vector<std::unique_ptr<Ros2Mirror>> mirrors_;
   dds_entity_t clock_writer_ = 0;  // rt/clock, or 0
   std::atomic<std::uint64_t> clock_rows_{0}, clock_written_{0}, clock_errors_{0};
@@ -111,6 +116,7 @@ class Ros2Mirror {
   };
   SignalType type_{};
   std::string key_;
+  const Ros2Config* frames_ = nullptr;  // frame ids (owned by Ros2Topics)
   std::vector<std::unique_ptr<Out>> outs_;
   std::atomic<std::uint64_t> rows_{0};
   void put(Out& o, const void* sample, dds_time_t source) noexcept;

@@ -340,6 +340,67 @@ ExpectationConfig read_expectation(const Locator& loc, const YAML::Node& n, cons
 
 }  // namespace
 
+namespace {
+
+// A ROS 2 name (topic prefix): "/" then tokens of [A-Za-z0-9_] separated by
+// single "/", no token starting with a digit, no trailing "/" (ROS 2's rules
+// for fully qualified names).
+bool ros2_name_ok(const std::string& n) {
+  if (n.size() < 2 || n[0] != '/' || n.back() == '/') return false;
+  bool token_start = true;
+  for (std::size_t i = 1; i < n.size(); ++i) {
+    const char c = n[i];
+    if (c == '/') {
+      if (token_start) return false;  // "//"
+      token_start = true;
+      continue;
+    }
+    const bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    const bool digit = c >= '0' && c <= '9';
+    if (!alpha && !digit) return false;
+    if (token_start && digit) return false;
+    token_start = false;
+  }
+  return true;
+}
+
+// dds.ros2: true | false | {enabled, clock, prefix, frames: {world, body, joystick}}
+void read_ros2(const Locator& loc, const YAML::Node& n, Ros2Config& r) {
+  if (!n.IsMap()) {
+    r.enabled = read_bool(loc, n, "dds.ros2");
+    return;
+  }
+  check_keys(loc, n, "dds.ros2", {"enabled", "clock", "prefix", "frames"});
+  r.enabled = present(n["enabled"]) ? read_bool(loc, n["enabled"], "dds.ros2.enabled") : true;
+  if (present(n["clock"])) r.clock = read_bool(loc, n["clock"], "dds.ros2.clock");
+  if (present(n["prefix"])) {
+    r.prefix = read_string(loc, n["prefix"], "dds.ros2.prefix");
+    if (!ros2_name_ok(r.prefix)) {
+      loc.fail(n["prefix"], "dds.ros2.prefix",
+               "'" + r.prefix + "' is not a ROS 2 name: '/' then tokens of letters, digits and '_' "
+               "separated by '/', none starting with a digit, no trailing '/' (e.g. /uav1/omniexec)");
+    }
+  }
+  const YAML::Node& f = n["frames"];
+  if (present(f)) {
+    if (!f.IsMap()) loc.fail(f, "dds.ros2.frames", "expected a map {world, body, joystick}");
+    check_keys(loc, f, "dds.ros2.frames", {"world", "body", "joystick"});
+    for (auto [key, dest] : {std::pair{"world", &r.world_frame}, std::pair{"body", &r.body_frame},
+                             std::pair{"joystick", &r.joystick_frame}}) {
+      if (!present(f[key])) continue;
+      const std::string what = std::string("dds.ros2.frames.") + key;
+      *dest = read_string(loc, f[key], what);
+      const bool space = dest->find_first_of(" \t\n\r") != std::string::npos;
+      if (dest->empty() || (*dest)[0] == '/' || space) {
+        loc.fail(f[key], what, "'" + *dest + "' is not a frame id: non-empty, no spaces, no leading '/' (tf2's rule)");
+      }
+    }
+  }
+  if (r.clock && !r.enabled) loc.fail(n["clock"], "dds.ros2.clock", "needs the mirrors on (dds.ros2.enabled: true)");
+}
+
+}  // namespace
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   Scenario s;
   s.file = path;
@@ -614,13 +675,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const YAML::Node& dn = r["dds"];
     if (present(dn)) {
       if (!dn.IsMap()) loc.fail(dn, "dds", "expected a map {enabled, domain, topics, config}");
-      check_keys(loc, dn, "dds",
-                 {"enabled", "domain", "topics", "config", "wait_for_readers", "wait_timeout", "ros2", "ros2_clock"});
-      if (present(dn["ros2"])) d.ros2 = read_bool(loc, dn["ros2"], "dds.ros2");
-      if (present(dn["ros2_clock"])) {
-        d.ros2_clock = read_bool(loc, dn["ros2_clock"], "dds.ros2_clock");
-        if (d.ros2_clock && !d.ros2) loc.fail(dn["ros2_clock"], "dds.ros2_clock", "needs dds.ros2: true");
-      }
+      check_keys(loc, dn, "dds", {"enabled", "domain", "topics", "config", "wait_for_readers", "wait_timeout", "ros2"});
+      if (present(dn["ros2"])) read_ros2(loc, dn["ros2"], d.ros2);
       if (present(dn["wait_for_readers"])) {
         d.wait_for_readers = read_int(loc, dn["wait_for_readers"], "dds.wait_for_readers");
         if (d.wait_for_readers < 0) loc.fail(dn["wait_for_readers"], "dds.wait_for_readers", "must be >= 0");

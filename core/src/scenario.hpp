@@ -133,6 +133,16 @@ struct DdsTopicConfig {
   std::string where;
 };
 
+/// `dds.ros2`: `true`, or a map (core/dds/README.md, "ROS 2 compatibility").
+struct Ros2Config {
+  bool enabled = false;                  ///< publish the ROS 2 mirrors
+  bool clock = false;                    ///< also rt/clock (rosgraph_msgs/Clock, simulated time)
+  std::string prefix = "/omniexec";      ///< ROS name prefix of the mirrors: <prefix>/pose, <prefix>/<key>
+  std::string world_frame = "world";     ///< header.frame_id of W
+  std::string body_frame = "base_link";  ///< header.frame_id of B
+  std::string joystick_frame = "joystick";  ///< header.frame_id of the joystick (Joy)
+};
+
 /// The `dds:` section (core/dds/README.md). Only read by the DDS bridge.
 struct DdsConfig {
   bool enabled = false;
@@ -141,8 +151,7 @@ struct DdsConfig {
   std::string config;            ///< Cyclone XML file (resolved path) or ""
   std::int64_t wait_for_readers = 0;  ///< before the first tick, wait for this many readers per topic
   double wait_timeout_s = 10;    ///< ... at most this long (then run anyway, with a warning)
-  bool ros2 = false;             ///< also publish ROS 2 mirrors (rt/omniexec/..., core/dds/ros2_topics.hpp)
-  bool ros2_clock = false;       ///< with ros2: also publish rt/clock (rosgraph_msgs/Clock, simulated time)
+  Ros2Config ros2;               ///< ROS 2 mirrors (rt/omniexec/..., core/dds/ros2_topics.hpp)
   std::string where;
 };
 
