@@ -575,8 +575,8 @@ TEST(DdsRos2, Refusals) {
   refused("dds.ros2={prefix: /uav-1}", "is not a ROS 2 name");
   refused("dds.ros2={frames: {world: /map}}", "dds.ros2.frames.world: '/map' is not a frame id");
   refused("dds.ros2={frames: {body: ''}}", "dds.ros2.frames.body: '' is not a frame id");
-  refused("dds.ros2={frames: {odom: odom}}", "odom");
-  refused("dds.ros2={colour: red}", "colour");
+  refused("dds.ros2={frames: {odom: odom}}", "dds.ros2.frames.odom: unknown key (allowed: ");
+  refused("dds.ros2={colour: red}", "dds.ros2.colour: unknown key (allowed: ");
   const Scenario ok = load_scenario(test::source_path("scenarios/hover_step.yaml"),
                                     {"dds.ros2={prefix: /uav1/omniexec, frames: {world: map, body: uav1/base_link}}"});
   EXPECT_TRUE(ok.dds.ros2.enabled);
@@ -631,6 +631,32 @@ TEST(DdsRos2, PrefixAndFrameIdsAreConfigurable) {
   EXPECT_NEAR(poses[0].p[2], 3.0, kTol);
   ASSERT_EQ(twist_frames.size(), 1u);
   EXPECT_EQ(twist_frames[0], "uav1/base_link");
+  // A wrench's frame follows its `frame` field (1: B, 0: W); the Joy's is the joystick's.
+  cfg.joystick_frame = "uav1/rc";
+  Ros2Topics ros2b(pp, cfg);
+  Ros2Mirror* wrench = ros2b.add("wrench_est", SignalType::Wrench, "test");
+  Ros2Mirror* sticks = ros2b.add("sticks", SignalType::Sticks, "test");
+  ASSERT_NE(wrench, nullptr);
+  ASSERT_NE(sticks, nullptr);
+  const dds_entity_t wr_rd = ros_reader(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, "rt/uav1/omniexec/wrench_est");
+  const dds_entity_t joy_rd = ros_reader(pp, &sensor_msgs_msg_dds__Joy__desc, "rt/uav1/omniexec/sticks");
+  for (int i = 0; i < 200 && !ros2b.matched(1); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(ros2b.matched(1));
+  // Wrench: f[3], tau[3], frame.
+  const double in_body[7] = {1, 0, 0, 0, 0, 0, 1}, in_world[7] = {0, 1, 0, 0, 0, 0, 0};
+  const double stick[11] = {0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
+  wrench->write(0.5, in_body, dds_time());
+  wrench->write(0.501, in_world, dds_time());
+  sticks->write(0.5, stick, dds_time());
+  std::vector<std::string> wrench_frames, joy_frames;
+  auto frame_of = [](const auto& m) { return std::string(m.header.frame_id ? m.header.frame_id : ""); };
+  for (int i = 0; i < 200 && (wrench_frames.size() < 2 || joy_frames.empty()); ++i) {
+    for (auto& f : take_all<geometry_msgs_msg_dds__WrenchStamped_, std::string>(wr_rd, frame_of)) wrench_frames.push_back(f);
+    for (auto& f : take_all<sensor_msgs_msg_dds__Joy_, std::string>(joy_rd, frame_of)) joy_frames.push_back(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(wrench_frames, (std::vector<std::string>{"uav1/base_link", "map"}));
+  EXPECT_EQ(joy_frames, (std::vector<std::string>{"uav1/rc"}));
   dds_delete(pp);
 }
 

@@ -410,6 +410,40 @@ TEST(DdsBridge, RefusesAConfigTheDomainCannotTake) {
     DdsBridge bridge(exec, sc.dds, sc.file);
     EXPECT_EQ(bridge.cyclone_uri(), "file://" + a);
   }
+  {
+    // The same file named relative to the scenario on both sides (as the
+    // README suggests), the scenario itself named relative to the working
+    // directory (as on the command line).
+    const auto cwd = std::filesystem::current_path();
+    std::filesystem::current_path(test::source_path(""));
+    Scenario sc = load_scenario("scenarios/remote_joystick.yaml", {"tasks.joystick.params.domain=" + dom,
+                                       "tasks.joystick.params.config=../core/dds/loopback.xml", "dds.domain=" + dom,
+                                       "dds.config=../core/dds/loopback.xml"});
+    Executive exec(sc, loader);
+    std::filesystem::current_path(cwd);
+    DdsBridge bridge(exec, sc.dds, sc.file);
+    EXPECT_EQ(bridge.cyclone_uri(), "file://" + std::filesystem::path(test::source_path("core/dds/loopback.xml"))
+                                                    .lexically_normal()
+                                                    .string());
+  }
+  {
+    // No dds.config: the bridge follows the configuration the domain runs with.
+    Scenario sc = load_scenario(scen, {"tasks.joystick.params.domain=" + dom, "tasks.joystick.params.config=" + a,
+                                       "dds.domain=" + dom});
+    Executive exec(sc, loader);
+    DdsBridge bridge(exec, sc.dds, sc.file);
+    EXPECT_EQ(bridge.cyclone_uri(), "file://" + a);
+  }
+  {
+    // Another domain takes another file; the record of one domain does not
+    // leak into the other's check.
+    const std::string dom2 = std::to_string(kDomain + 6);
+    Scenario sc = load_scenario(scen, {"tasks.joystick.params.domain=" + dom, "tasks.joystick.params.config=" + a,
+                                       "dds.domain=" + dom2, "dds.config=" + b});
+    Executive exec(sc, loader);
+    DdsBridge bridge(exec, sc.dds, sc.file);
+    EXPECT_EQ(bridge.cyclone_uri(), "file://" + b);
+  }
   use_loopback();
 }
 
@@ -463,6 +497,27 @@ TEST(DdsBridge, RefusesBadTopics) {
     Scenario sc = load_scenario(scen, {"dds.topics={state: {rate: 300}}"});
     Executive exec(sc, loader);
     EXPECT_THROW(DdsBridge(exec, sc.dds, sc.file), ScenarioError);
+  }
+  {
+    // 64 topics are the most: every bit of the due mask, the last one too.
+    std::string most = "dds.topics={";
+    for (int i = 0; i < 64; ++i) most += (i ? ", s" : "s") + std::to_string(i) + ": {signal: state}";
+    Scenario sc = load_scenario(scen, {most + "}", "dds.domain=" + std::to_string(kDomain + 7)});
+    Executive exec(sc, loader);
+    exec.start("");
+    DdsBridge b(exec, sc.dds, sc.file);
+    for (int k = 0; k < 5; ++k) {
+      TickInfo info;
+      info.tick = k;
+      b.on_tick(info);
+    }
+    b.close();
+    const auto st = b.stats();
+    ASSERT_EQ(st.size(), 65u);  // and omniexec/events
+    for (int i = 0; i < 64; ++i) {
+      EXPECT_EQ(st[static_cast<std::size_t>(i)].pushed, 5u) << st[static_cast<std::size_t>(i)].topic;
+      EXPECT_EQ(st[static_cast<std::size_t>(i)].written, 5u) << st[static_cast<std::size_t>(i)].topic;
+    }
   }
   {
     // One ring carries every topic, with a 64-bit mask of the due ones.

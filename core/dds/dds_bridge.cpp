@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "omniexec/dds_domain.hpp"
 #include "omniexec_signals.h"
 #include "recorder.hpp"
 #include "ros2_topics.hpp"
@@ -173,15 +174,22 @@ struct DdsBridge::Impl {
     dds_entity_t topic = 0;
     dds_entity_t writer = 0;
     std::vector<std::max_align_t> sample;  // writer thread's sample buffer
-    std::atomic<std::uint64_t> taken{0}, written{0}, errors{0};
+    std::atomic<std::uint64_t> written{0}, errors{0};
     Ros2Mirror* ros2 = nullptr;      // dds.ros2: the topic's ROS 2 mirror (owned by Impl::ros2), or none
   };
   std::vector<Lane> lanes;                       // tick side
   std::vector<std::unique_ptr<Topic>> topics;    // same order as lanes
   std::unique_ptr<RowRing> ring;                 // all topics' rows
   // Tick-side counters, per topic, written by the tick only (a plain load and
-  // store), apart from everything the writer thread writes.
-  std::unique_ptr<std::atomic<std::uint64_t>[]> pushed, dropped;
+  // store), on cache lines of their own, apart from everything the writer
+  // thread writes (the usual six topics' counts share one line).
+  struct alignas(64) TickCounts {
+    std::atomic<std::uint64_t> n[kMaxTopics] = {};
+  };
+  std::unique_ptr<TickCounts> pushed_counts = std::make_unique<TickCounts>();
+  std::unique_ptr<TickCounts> dropped_counts = std::make_unique<TickCounts>();
+  std::atomic<std::uint64_t>* pushed = pushed_counts->n;
+  std::atomic<std::uint64_t>* dropped = dropped_counts->n;
   std::unique_ptr<Ros2Topics> ros2;  // dds.ros2 (ros2_topics.hpp), or null
   // Run events: a ring of their own (written off the tick).
   struct Events {
@@ -196,8 +204,9 @@ struct DdsBridge::Impl {
 
   // Writer thread's wake-up plan (see run()).
   std::int64_t wall_period_ns = 0;  // paced clocks: wall time of one base tick; 0 for clock: sim
-  std::int64_t row_ticks = 1;       // smallest divisor: ticks between rows when every topic is regular
+  std::int64_t row_ticks = 1;       // smallest divisor: the most ticks from one row to the next
   std::int64_t last_sampled_ns = -1;
+  std::int64_t last_tick = 0;       // the last row's tick
   std::vector<double> row;          // writer thread's pop buffer
   Histogram queue_delay;            // tick's sampled_ns -> dds_write, ns (writer thread; read after close)
 
@@ -216,6 +225,7 @@ struct DdsBridge::Impl {
       const dds_time_t source = sampled + to_realtime;
       queue_delay.record(monotonic_ns() - sampled);
       last_sampled_ns = sampled;
+      last_tick = tick;
       while (due != 0) {
         const int i = __builtin_ctzll(due);
         due &= due - 1;
@@ -227,7 +237,6 @@ struct DdsBridge::Impl {
     return n + drain_events();
   }
   void write(Topic& tp, std::int64_t tick, double t, dds_time_t source) {
-    tp.taken.fetch_add(1, std::memory_order_relaxed);
     auto* bytes = reinterpret_cast<unsigned char*>(tp.sample.data());
     const double* data = row.data() + kRowHeader + tp.offset;
     std::memcpy(bytes, &tick, sizeof tick);
@@ -260,9 +269,11 @@ struct DdsBridge::Impl {
     return n;
   }
   // The writer thread. The tick cannot wake it (that would be a system call
-  // on the tick), so it plans its own wake-ups. With a paced clock rows come
-  // one wall period (times the smallest divisor) apart: it sleeps until
-  // shortly before the next row is due (early by its own measured wake-up
+  // on the tick), so it plans its own wake-ups. With a paced clock the next
+  // row comes on the first tick after the last row's on which some topic is
+  // due, that many wall periods after the last row's sample time: it sleeps
+  // (in steps of at most kIdle, so close() is never held up by a slow
+  // topic's long gap) until shortly before then (early by its own measured wake-up
   // lateness, which on a VM is tens of microseconds), then spins (reading
   // the ring's index, no system call) until the row arrives or kSpin after
   // it was due; a later row is polled for every kPoll, and when none has
@@ -296,10 +307,19 @@ struct DdsBridge::Impl {
         sleep_until(now + kIdle);
         continue;
       }
-      const std::int64_t gap = row_ticks * wall_period_ns;
+      // The next row's tick: the first tick after the last row's on which
+      // some topic is due (topics at rates that do not divide each other
+      // give unevenly spaced rows).
+      std::int64_t next = last_tick + row_ticks;
+      for (const Lane& l : lanes) next = std::min(next, (last_tick / l.divisor + 1) * l.divisor);
+      const std::int64_t gap = (next - last_tick) * wall_period_ns;
       const std::int64_t due = last_sampled_ns + gap + kLead;
       if (now + wake_late_ns + kMargin < due) {
         const std::int64_t at = due - wake_late_ns - kMargin;
+        if (at - now > kIdle) {  // a slow topic's long gap: sleep in steps, so close() is not held up
+          sleep_until(now + kIdle);
+          continue;
+        }
         sleep_until(at);
         const std::int64_t woke = monotonic_ns();
         wake_late_ns += ((woke - at) - wake_late_ns) / 8;
@@ -335,22 +355,25 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
     throw ScenarioError((at.empty() ? where : at) + ": " + key + ": " + msg);
   };
 
-  // Cyclone configuration: dds.config > the user's CYCLONEDDS_URI > loopback.xml.
-  // Cyclone reads it once per domain and process: when this process already
-  // has a participant on the domain (a dds_joystick task), that one's
-  // configuration is in force, and a different dds.config would be ignored.
+  // Cyclone configuration: dds.config > the configuration the domain already
+  // runs with in this process (a dds_joystick task's) > the user's
+  // CYCLONEDDS_URI > loopback.xml. Cyclone reads it once per domain and
+  // process (omniexec/dds_domain.hpp): a dds.config other than the one in
+  // force would be ignored, so it is refused.
+  const bool domain_was_running = dds_domain::running(config.domain);
+  const std::string in_force = dds_domain::uri_in_force(config.domain);
   if (!config.config.empty()) {
     uri_ = "file://" + config.config;
-    const char* env = std::getenv("CYCLONEDDS_URI");
-    if (dds_lookup_participant(static_cast<dds_domainid_t>(config.domain), nullptr, 0) > 0 && env != nullptr &&
-        uri_ != env) {
+    if (!in_force.empty() && in_force != uri_) {
       fail("", "dds.config",
            "'" + config.config + "' cannot apply: DDS domain " + std::to_string(config.domain) +
-               " already runs in this process with CYCLONEDDS_URI=" + env +
+               " already runs in this process with CYCLONEDDS_URI=" + in_force +
                " (a dds_joystick task's; Cyclone takes one configuration per domain and process): give both "
                "the same file, or the bridge another dds.domain");
     }
     setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
+  } else if (!in_force.empty()) {
+    uri_ = in_force;
   } else if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {
     uri_ = env;
   } else {
@@ -405,12 +428,6 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   const std::size_t rows = std::max<std::size_t>(64, std::min(kRingRows, kRingBytes / (width * sizeof(double))));
   m.ring = std::make_unique<RowRing>(width, rows);
   m.row.resize(width);
-  m.pushed = std::make_unique<std::atomic<std::uint64_t>[]>(m.topics.size());
-  m.dropped = std::make_unique<std::atomic<std::uint64_t>[]>(m.topics.size());
-  for (std::size_t i = 0; i < m.topics.size(); ++i) {
-    m.pushed[i].store(0);
-    m.dropped[i].store(0);
-  }
   m.row_ticks = 0;
   for (const auto& l : m.lanes) m.row_ticks = m.row_ticks == 0 ? l.divisor : std::min(m.row_ticks, l.divisor);
   if (m.row_ticks == 0) m.row_ticks = 1;
@@ -424,6 +441,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
     fail("", "dds", std::string("cannot create a DDS participant on domain ") + std::to_string(config.domain) +
                         " (CYCLONEDDS_URI=" + uri_ + "): " + dds_strretcode(m.participant));
   }
+  dds_domain::record(config.domain, uri_, domain_was_running);
   auto check = [&](dds_entity_t e, const std::string& what) {
     if (e < 0) {
       dds_delete(m.participant);
@@ -582,6 +600,7 @@ std::vector<DdsTopicStats> DdsBridge::stats() const {
 }
 
 DdsQueueDelay DdsBridge::queue_delay() const {
+  if (!impl_->closed) return {};  // the writer thread's; complete once it has stopped
   const Histogram& h = impl_->queue_delay;
   return {h.count(), h.quantile(0.5), h.quantile(0.99), h.max(),
           static_cast<std::int64_t>(impl_->spin_ns.load())};

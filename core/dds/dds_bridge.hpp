@@ -71,7 +71,7 @@ class DdsBridge final : public TickObserver {
   void close();
 
   std::vector<DdsTopicStats> stats() const;
-  /// Read after close().
+  /// After close() (before: all zero).
   DdsQueueDelay queue_delay() const;
   /// The CYCLONEDDS_URI the participant was created with ("" = Cyclone's own default).
   const std::string& cyclone_uri() const { return uri_; }

@@ -694,7 +694,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       if (present(dn["config"])) {
         fs::path cp(read_string(loc, dn["config"], "dds.config"));
         if (cp.is_relative()) cp = fs::path(path).parent_path() / cp;
-        d.config = cp.lexically_normal().string();
+        std::error_code aec;
+        d.config = fs::absolute(cp, aec).lexically_normal().string();  // file:// needs an absolute path
         std::error_code ec;
         if (!fs::exists(d.config, ec)) {
           loc.fail(dn["config"], "dds.config", "DDS configuration file '" + d.config + "' does not exist");

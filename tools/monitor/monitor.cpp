@@ -358,8 +358,8 @@ int main(int argc, char** argv) {
   CLI::App* latency = app.add_subcommand("latency", "per TOPIC: one-way latency min, p50, p99, max (us)");
   latency->footer(
       "Measures, per sample, this reader's CLOCK_REALTIME when it takes the sample (right after a waitset\n"
-      "wake-up) minus the sample's source timestamp. omniexec's bridge stamps each sample with the time its\n"
-      "tick sampled the bus (CLOCK_REALTIME), so for its topics this is: the tick -> the bridge's ring ->\n"
+      "wake-up) minus the sample's source timestamp. omniexec's bridge stamps each data sample with the time\n"
+      "its tick sampled the bus (CLOCK_REALTIME), so for its topics this is: the tick -> the bridge's ring ->\n"
       "its writer thread's dds_write -> serialization -> loopback -> this process's receive thread ->\n"
       "wake-up -> take. For other writers it starts where they set the timestamp (Cyclone: at dds_write).\n"
       "Across hosts it also holds the clocks' offset.\n"

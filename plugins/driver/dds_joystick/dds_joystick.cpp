@@ -36,6 +36,7 @@
 #include <string>
 #include <thread>
 
+#include "omniexec/dds_domain.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniexec_signals.h"
 #include "realtime/spsc_ring.hpp"
@@ -210,7 +211,8 @@ class DdsJoystick final : public Task {
     out_sent_ = &ports.output<Scalar>("feedback_sent");
     out_fb_non_finite_ = &ports.output<Scalar>("feedback_non_finite");
 
-    select_config(params, ctx);
+    const bool domain_was_running = dds_domain::running(domain);
+    select_config(params, ctx, domain);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
     if (participant_ < 0) {
       const std::string why = dds_strretcode(participant_);
@@ -218,6 +220,7 @@ class DdsJoystick final : public Task {
       throw ConfigError("cannot create a DDS participant on domain " + std::to_string(domain) +
                         " (CYCLONEDDS_URI=" + uri_ + "): " + why);
     }
+    dds_domain::record(domain, uri_, domain_was_running);
     auto check = [&](dds_entity_t e, const std::string& what) {
       if (e < 0) {
         const std::string why = dds_strretcode(e);
@@ -369,11 +372,14 @@ class DdsJoystick final : public Task {
     return v;
   }
 
-  // config > $CYCLONEDDS_URI > the shipped loopback.xml, as the bridge does.
-  // The choice is process-wide (CYCLONEDDS_URI): the bridge in the same
-  // process then joins the same domain with the same configuration.
-  void select_config(const Params& params, const ConfigContext& ctx) {
+  // config > the configuration the domain already runs with in this process
+  // (the DDS bridge's, another dds_joystick's) > $CYCLONEDDS_URI > the shipped
+  // loopback.xml, as the bridge does. Cyclone reads it once per domain and
+  // process (omniexec/dds_domain.hpp): a config other than the one in force
+  // would be ignored, so it is refused. Sets CYCLONEDDS_URI when it chooses.
+  void select_config(const Params& params, const ConfigContext& ctx, std::int64_t domain) {
     namespace fs = std::filesystem;
+    const std::string in_force = dds_domain::uri_in_force(domain);
     std::string file = params.get_string("config");
     if (!file.empty()) {
       fs::path p(file);
@@ -382,18 +388,17 @@ class DdsJoystick final : public Task {
       if (!fs::is_regular_file(p, ec))
         throw ConfigError("config = '" + file + "': no such file (" + p.lexically_normal().string() + ")");
       uri_ = "file://" + fs::absolute(p, ec).lexically_normal().string();
-      // Cyclone reads its configuration once per domain and process: with a
-      // participant already on the domain (the DDS bridge, another
-      // dds_joystick), a different file would be ignored.
-      const char* env = std::getenv("CYCLONEDDS_URI");
-      const auto domain = static_cast<dds_domainid_t>(params.get_int("domain"));
-      if (dds_lookup_participant(domain, nullptr, 0) > 0 && env != nullptr && uri_ != env) {
+      if (!in_force.empty() && in_force != uri_) {
         throw ConfigError("config = '" + file + "' cannot apply: DDS domain " + std::to_string(domain) +
-                          " already runs in this process with CYCLONEDDS_URI=" + env +
+                          " already runs in this process with CYCLONEDDS_URI=" + in_force +
                           " (Cyclone takes one configuration per domain and process): give the same file, or "
                           "another domain");
       }
       setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
+      return;
+    }
+    if (!in_force.empty()) {
+      uri_ = in_force;
       return;
     }
     if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {

@@ -176,17 +176,22 @@ TEST(DdsJoystick, RefusesBadParameters) {
   refused(params(kDomain, "failsafe_timeout: 0"), "failsafe_timeout");
   refused(params(kDomain, "domain: 231"), "domain");
   {
-    // A domain already running in this process (here a participant under
-    // loopback.xml; in a run, the DDS bridge) cannot take another file:
-    // Cyclone reads its configuration once per domain and process.
+    // A domain already running in this process, brought up by an omniexec
+    // component (here another dds_joystick with the shipped loopback.xml; in
+    // a run, the DDS bridge) cannot take another file: Cyclone reads its
+    // configuration once per domain and process. The same file is accepted,
+    // and so is the other file on another domain.
     const std::string other = (std::filesystem::temp_directory_path() / "dds_joystick_other.xml").string();
     std::filesystem::copy_file(OMNIEXEC_DDS_LOOPBACK_XML, other, std::filesystem::copy_options::overwrite_existing);
-    const dds_entity_t pp = dds_create_participant(kDomain + 9, nullptr, nullptr);
-    ASSERT_GT(pp, 0);
+    PluginHarness first("dds_joystick", params(kDomain + 9, "config: " OMNIEXEC_DDS_LOOPBACK_XML));
+    first.configure();
     refused(params(kDomain + 9, "config: " + other),
             "config = '" + other + "' cannot apply: DDS domain " + std::to_string(kDomain + 9) +
                 " already runs in this process with CYCLONEDDS_URI=file://" OMNIEXEC_DDS_LOOPBACK_XML);
-    dds_delete(pp);
+    PluginHarness same("dds_joystick", params(kDomain + 9, "config: " OMNIEXEC_DDS_LOOPBACK_XML ", sticks_topic: s2, feedback_topic: f2"));
+    EXPECT_NO_THROW(same.configure());
+    PluginHarness elsewhere("dds_joystick", params(kDomain + 10, "config: " + other));
+    EXPECT_NO_THROW(elsewhere.configure());
     use_loopback();
   }
 }
