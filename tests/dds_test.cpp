@@ -291,19 +291,16 @@ TEST(DdsBridge, TickSideDoesNotAllocate) {
   const RunSummary r = exec.finish();
   bridge.close();
   EXPECT_TRUE(r.error.empty()) << r.error;
+  // In simulated time run() waits for the writer thread (backlogged()), so
+  // nothing is dropped: every tick queued, every sample written.
   for (const auto& st : bridge.stats()) {
     EXPECT_EQ(st.write_errors, 0u) << st.topic;
-    EXPECT_EQ(st.pushed + st.dropped, st.topic == "omniexec/events" ? 1u : 20001u) << st.topic;
+    EXPECT_EQ(st.dropped, 0u) << st.topic;
+    EXPECT_EQ(st.pushed, st.topic == "omniexec/events" ? 1u : 20001u) << st.topic;
     EXPECT_EQ(st.written, st.pushed) << st.topic;
   }
-  // One row per queued tick (every topic at the base rate; in simulated
-  // time the ticks outrun the writer thread, so some rows are dropped), each
-  // timed tick -> dds_write.
-  std::int64_t state_pushed = -1;
-  for (const auto& st : bridge.stats()) {
-    if (st.topic == "omniexec/state") state_pushed = static_cast<std::int64_t>(st.pushed);
-  }
-  EXPECT_EQ(bridge.queue_delay().rows, state_pushed);
+  // One row per tick (every topic at the base rate), each timed tick -> dds_write.
+  EXPECT_EQ(bridge.queue_delay().rows, 20001);
 }
 
 // The DDS source timestamp of a sample is when its tick sampled the bus

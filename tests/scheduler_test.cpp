@@ -98,6 +98,43 @@ TEST(Scheduler, RunsExactlyDurationTimesRatePlusOneTicks) {
   EXPECT_NEAR(exec->signal_data("x")[0], 0.045, 1e-12);
 }
 
+// A tick observer that is backlogged on every other poll: in simulated time
+// run() asks before each tick and waits while it says so; a paced clock
+// never asks (it does not wait for anyone).
+struct SlowObserver final : TickObserver {
+  int ticks = 0;
+  mutable int polls = 0;
+  void on_tick(const TickInfo&) noexcept override { ++ticks; }
+  bool backlogged() const noexcept override { return ++polls % 2 == 1; }
+};
+
+TEST(Scheduler, SimulatedTimeWaitsForABackloggedObserverPacedTimeDoesNot) {
+  const std::string tasks = "  src:\n    plugin: source\n    remap: {out: rate_cmd}\n";
+  {
+    auto exec = build("observer_sim", scenario_text(tasks));
+    SlowObserver obs;
+    exec->set_tick_observer(&obs);
+    exec->start("");
+    exec->run();
+    exec->set_tick_observer(nullptr);
+    EXPECT_EQ(exec->finish().ticks, 11);
+    EXPECT_EQ(obs.ticks, 11);
+    EXPECT_EQ(obs.polls, 22);  // each tick: backlogged (wait), then free
+  }
+  {
+    auto exec = build("observer_paced",
+                      scenario_text(tasks, "clock: scaled\nrealtime: {scale: 10, lock_memory: false}\n"));
+    SlowObserver obs;
+    exec->set_tick_observer(&obs);
+    exec->start("");
+    exec->run();
+    exec->set_tick_observer(nullptr);
+    EXPECT_EQ(exec->finish().ticks, 11);
+    EXPECT_EQ(obs.ticks, 11);
+    EXPECT_EQ(obs.polls, 0);
+  }
+}
+
 TEST(Scheduler, RefusesRateThatDoesNotDivideBaseRate) {
   const std::string err = build_error(
       "badrate", scenario_text("  slow:\n    plugin: source\n    rate: 300\n    remap: {out: rate_cmd}\n"));

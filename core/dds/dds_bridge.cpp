@@ -545,6 +545,11 @@ void DdsBridge::on_tick(const TickInfo& info) noexcept {
   m.ring->commit_push();
 }
 
+bool DdsBridge::backlogged() const noexcept {
+  const RowRing& r = *impl_->ring;
+  return r.size() * 4 >= r.capacity() * 3;
+}
+
 void DdsBridge::publish_event(EventKind kind, std::int64_t tick, double t, std::int32_t status) noexcept {
   const double row[5] = {static_cast<double>(kind), static_cast<double>(tick), t,
                          static_cast<double>(monotonic_ns()), static_cast<double>(status)};

@@ -59,6 +59,9 @@ class DdsBridge final : public TickObserver {
 
   /// Real-time side: queue the due topics' rows. noexcept, allocation-free.
   void on_tick(const TickInfo& info) noexcept override;
+  /// The ring is three quarters full: in simulated time the executive waits
+  /// for the writer thread rather than let the tick drop rows.
+  bool backlogged() const noexcept override;
 
   /// Queue a run event (reliable, transient-local). Not on the tick.
   void publish_event(EventKind kind, std::int64_t tick, double t, std::int32_t status) noexcept;

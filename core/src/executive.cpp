@@ -1033,9 +1033,15 @@ void Executive::run(const std::atomic<int>* stop) {
         break;
       }
     }
-    // Virtual time: never drop a row; wait for the writer between ticks.
+    // Virtual time: never drop a row; wait for the writer between ticks (the
+    // recorder's, and a tick observer's such as the DDS bridge).
     if (!m.clock->paced() && m.recorder && m.tick % m.record_divisor == 0) {
       while (m.recorder->full()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (!m.clock->paced() && m.observer != nullptr) {
+      while (m.observer->backlogged() && !(stop != nullptr && stop->load() != 0)) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
     }
     if (!m.clock->paced()) {
       if (!tick()) break;

@@ -103,6 +103,10 @@ class TickObserver {
  public:
   virtual ~TickObserver() = default;
   virtual void on_tick(const TickInfo& info) noexcept = 0;
+  /// Simulated time only: while true, Executive::run() waits between ticks
+  /// (off the tick, as it does for a full recorder), so an observer that
+  /// queues what the tick hands it loses nothing. Paced clocks never wait.
+  virtual bool backlogged() const noexcept { return false; }
 };
 
 class Executive {
