@@ -110,29 +110,19 @@ struct SlowObserver final : TickObserver {
 
 TEST(Scheduler, SimulatedTimeWaitsForABackloggedObserverPacedTimeDoesNot) {
   const std::string tasks = "  src:\n    plugin: source\n    remap: {out: rate_cmd}\n";
-  {
-    auto exec = build("observer_sim", scenario_text(tasks));
+  auto run_with = [&](const std::string& name, const std::string& extra) {
+    auto exec = build(name, scenario_text(tasks, extra));
     SlowObserver obs;
     exec->set_tick_observer(&obs);
     exec->start("");
     exec->run();
     exec->set_tick_observer(nullptr);
-    EXPECT_EQ(exec->finish().ticks, 11);
-    EXPECT_EQ(obs.ticks, 11);
-    EXPECT_EQ(obs.polls, 22);  // each tick: backlogged (wait), then free
-  }
-  {
-    auto exec = build("observer_paced",
-                      scenario_text(tasks, "clock: scaled\nrealtime: {scale: 10, lock_memory: false}\n"));
-    SlowObserver obs;
-    exec->set_tick_observer(&obs);
-    exec->start("");
-    exec->run();
-    exec->set_tick_observer(nullptr);
-    EXPECT_EQ(exec->finish().ticks, 11);
-    EXPECT_EQ(obs.ticks, 11);
-    EXPECT_EQ(obs.polls, 0);
-  }
+    EXPECT_EQ(exec->finish().ticks, 11) << name;
+    EXPECT_EQ(obs.ticks, 11) << name;
+    return obs.polls;
+  };
+  EXPECT_EQ(run_with("observer_sim", ""), 22);  // each tick: backlogged (wait), then free
+  EXPECT_EQ(run_with("observer_paced", "clock: scaled\nrealtime: {scale: 10, lock_memory: false}\n"), 0);
 }
 
 TEST(Scheduler, RefusesRateThatDoesNotDivideBaseRate) {

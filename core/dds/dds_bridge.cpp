@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <thread>
 
 #include "omniexec/dds_domain.hpp"
@@ -162,13 +163,10 @@ struct DdsBridge::Impl {
     std::uint32_t offset = 0;        // where they start in the row
     std::int64_t divisor = 1;
   };
-  // Writer-thread side, one per topic.
+  // Writer-thread side, one per topic (its size, offset and divisor are its lane's).
   struct Topic {
     std::string name;
     std::string signal;
-    std::size_t n = 0;
-    std::size_t offset = 0;
-    std::int64_t divisor = 1;
     bool stamped = false;            // sample ends in seq, stamp_ns (sticks, haptic_feedback)
     std::uint64_t seq = 0;           // writer thread's last seq
     dds_entity_t topic = 0;
@@ -204,7 +202,6 @@ struct DdsBridge::Impl {
 
   // Writer thread's wake-up plan (see run()).
   std::int64_t wall_period_ns = 0;  // paced clocks: wall time of one base tick; 0 for clock: sim
-  std::int64_t row_ticks = 1;       // smallest divisor: the most ticks from one row to the next
   std::int64_t last_sampled_ns = -1;
   std::int64_t last_tick = 0;       // the last row's tick
   std::vector<double> row;          // writer thread's pop buffer
@@ -229,24 +226,27 @@ struct DdsBridge::Impl {
       while (due != 0) {
         const int i = __builtin_ctzll(due);
         due &= due - 1;
-        write(*topics[static_cast<std::size_t>(i)], tick, t, source);
+        write(static_cast<std::size_t>(i), tick, t, source);
       }
       if (ros2) ros2->write_clock(t, source);  // dds.ros2.clock: rt/clock once per row
       ++n;
     }
     return n + drain_events();
   }
-  void write(Topic& tp, std::int64_t tick, double t, dds_time_t source) {
+  // Writer thread: topic i's sample from the row just popped.
+  void write(std::size_t i, std::int64_t tick, double t, dds_time_t source) {
+    Topic& tp = *topics[i];
+    const std::size_t n = lanes[i].n;
     auto* bytes = reinterpret_cast<unsigned char*>(tp.sample.data());
-    const double* data = row.data() + kRowHeader + tp.offset;
+    const double* data = row.data() + kRowHeader + lanes[i].offset;
     std::memcpy(bytes, &tick, sizeof tick);
     std::memcpy(bytes + sizeof(double), &t, sizeof t);
-    std::memcpy(bytes + 2 * sizeof(double), data, tp.n * sizeof(double));
+    std::memcpy(bytes + 2 * sizeof(double), data, n * sizeof(double));
     if (tp.stamped) {
       const std::uint64_t seq = ++tp.seq;
       const std::int64_t stamp = source;
-      std::memcpy(bytes + (2 + tp.n) * sizeof(double), &seq, sizeof seq);
-      std::memcpy(bytes + (3 + tp.n) * sizeof(double), &stamp, sizeof stamp);
+      std::memcpy(bytes + (2 + n) * sizeof(double), &seq, sizeof seq);
+      std::memcpy(bytes + (3 + n) * sizeof(double), &stamp, sizeof stamp);
     }
     if (dds_write_ts(tp.writer, bytes, source) < 0) tp.errors.fetch_add(1, std::memory_order_relaxed);
     else tp.written.fetch_add(1, std::memory_order_relaxed);
@@ -310,7 +310,7 @@ struct DdsBridge::Impl {
       // The next row's tick: the first tick after the last row's on which
       // some topic is due (topics at rates that do not divide each other
       // give unevenly spaced rows).
-      std::int64_t next = last_tick + row_ticks;
+      std::int64_t next = lanes.empty() ? last_tick + 1 : std::numeric_limits<std::int64_t>::max();
       for (const Lane& l : lanes) next = std::min(next, (last_tick / l.divisor + 1) * l.divisor);
       const std::int64_t gap = (next - last_tick) * wall_period_ns;
       const std::int64_t due = last_sampled_ns + gap + kLead;
@@ -360,28 +360,19 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   // CYCLONEDDS_URI > loopback.xml. Cyclone reads it once per domain and
   // process (omniexec/dds_domain.hpp): a dds.config other than the one in
   // force would be ignored, so it is refused.
-  const bool domain_was_running = dds_domain::running(config.domain);
-  const std::string in_force = dds_domain::uri_in_force(config.domain);
-  if (!config.config.empty()) {
-    uri_ = "file://" + config.config;
-    if (!in_force.empty() && in_force != uri_) {
-      fail("", "dds.config",
-           "'" + config.config + "' cannot apply: DDS domain " + std::to_string(config.domain) +
-               " already runs in this process with CYCLONEDDS_URI=" + in_force +
-               " (a dds_joystick task's; Cyclone takes one configuration per domain and process): give both "
-               "the same file, or the bridge another dds.domain");
-    }
-    setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
-  } else if (!in_force.empty()) {
-    uri_ = in_force;
-  } else if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {
-    uri_ = env;
-  } else {
-    const std::string def = dds_default_config_path();
-    if (def.empty()) fail("", "dds", "the loopback configuration loopback.xml is not installed");
-    uri_ = "file://" + def;
-    setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
+  const std::string fallback = dds_default_config_path();
+  const dds_domain::Selection sel = dds_domain::select(
+      config.domain, config.config.empty() ? std::string() : "file://" + config.config,
+      fallback.empty() ? std::string() : "file://" + fallback);
+  if (!sel.conflict.empty()) {
+    fail("", "dds.config",
+         "'" + config.config + "' cannot apply: DDS domain " + std::to_string(config.domain) +
+             " already runs in this process with CYCLONEDDS_URI=" + sel.conflict +
+             " (a dds_joystick task's; Cyclone takes one configuration per domain and process): give both "
+             "the same file, or the bridge another dds.domain");
   }
+  if (sel.uri.empty()) fail("", "dds", "the loopback configuration loopback.xml is not installed");
+  uri_ = sel.uri;
 
   const double base = exec.rate_hz();
   std::size_t width = kRowHeader;
@@ -395,11 +386,10 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
       fail(tc.where, tc.key + ".rate",
            std::to_string(rate) + " Hz does not divide the base rate " + std::to_string(base) + " Hz");
     }
-    tp->divisor = static_cast<std::int64_t>(std::round(d));
+    const auto divisor = static_cast<std::int64_t>(std::round(d));
     const double* source = nullptr;
-    if (tc.signal == "timing") {
-      tp->n = 3;
-    } else {
+    std::size_t n = 3;  // timing
+    if (tc.signal != "timing") {
       SignalType type{};
       if (!exec.signal_type(tc.signal, type)) {
         if (!tc.required) continue;
@@ -412,25 +402,20 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
                  "sticks, haptic_feedback, servo_lag)");
       }
       source = exec.signal_data(tc.signal);
-      tp->n = signal_type_info(type).doubles;
+      n = signal_type_info(type).doubles;
       tp->stamped = stamped(type);
     }
     if (m.topics.size() == kMaxTopics) {
       fail(tc.where, tc.key, "more than " + std::to_string(kMaxTopics) + " DDS topics in one run");
     }
-    tp->offset = width - kRowHeader;
-    width += tp->n;
-    tp->sample.resize(((4 + tp->n) * sizeof(double) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
-    m.lanes.push_back({source, static_cast<std::uint32_t>(tp->n), static_cast<std::uint32_t>(tp->offset),
-                       tp->divisor});
+    tp->sample.resize(((4 + n) * sizeof(double) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
+    m.lanes.push_back({source, static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(width - kRowHeader), divisor});
+    width += n;
     m.topics.push_back(std::move(tp));
   }
   const std::size_t rows = std::max<std::size_t>(64, std::min(kRingRows, kRingBytes / (width * sizeof(double))));
   m.ring = std::make_unique<RowRing>(width, rows);
   m.row.resize(width);
-  m.row_ticks = 0;
-  for (const auto& l : m.lanes) m.row_ticks = m.row_ticks == 0 ? l.divisor : std::min(m.row_ticks, l.divisor);
-  if (m.row_ticks == 0) m.row_ticks = 1;
   if (exec.scenario().clock != "sim") {
     const double scale = exec.scenario().clock == "scaled" ? exec.scenario().realtime.scale : 1.0;
     m.wall_period_ns = static_cast<std::int64_t>(std::llround(1e9 / base / scale));
@@ -441,7 +426,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
     fail("", "dds", std::string("cannot create a DDS participant on domain ") + std::to_string(config.domain) +
                         " (CYCLONEDDS_URI=" + uri_ + "): " + dds_strretcode(m.participant));
   }
-  dds_domain::record(config.domain, uri_, domain_was_running);
+  dds_domain::record(config.domain, sel);
   auto check = [&](dds_entity_t e, const std::string& what) {
     if (e < 0) {
       dds_delete(m.participant);
@@ -593,7 +578,7 @@ std::vector<DdsTopicStats> DdsBridge::stats() const {
   std::vector<DdsTopicStats> out;
   for (std::size_t i = 0; i < m.topics.size(); ++i) {
     const Impl::Topic& tp = *m.topics[i];
-    out.push_back({tp.name, tp.signal, tp.divisor, m.pushed[i].load(), m.dropped[i].load(), tp.written.load(),
+    out.push_back({tp.name, tp.signal, m.lanes[i].divisor, m.pushed[i].load(), m.dropped[i].load(), tp.written.load(),
                    tp.errors.load()});
   }
   out.push_back({"omniexec/events", "events", 1, m.events.pushed.load(), m.events.dropped.load(),

@@ -211,8 +211,7 @@ class DdsJoystick final : public Task {
     out_sent_ = &ports.output<Scalar>("feedback_sent");
     out_fb_non_finite_ = &ports.output<Scalar>("feedback_non_finite");
 
-    const bool domain_was_running = dds_domain::running(domain);
-    select_config(params, ctx, domain);
+    const dds_domain::Selection sel = select_config(params, ctx, domain);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
     if (participant_ < 0) {
       const std::string why = dds_strretcode(participant_);
@@ -220,7 +219,7 @@ class DdsJoystick final : public Task {
       throw ConfigError("cannot create a DDS participant on domain " + std::to_string(domain) +
                         " (CYCLONEDDS_URI=" + uri_ + "): " + why);
     }
-    dds_domain::record(domain, uri_, domain_was_running);
+    dds_domain::record(domain, sel);
     auto check = [&](dds_entity_t e, const std::string& what) {
       if (e < 0) {
         const std::string why = dds_strretcode(e);
@@ -377,44 +376,36 @@ class DdsJoystick final : public Task {
   // loopback.xml, as the bridge does. Cyclone reads it once per domain and
   // process (omniexec/dds_domain.hpp): a config other than the one in force
   // would be ignored, so it is refused. Sets CYCLONEDDS_URI when it chooses.
-  void select_config(const Params& params, const ConfigContext& ctx, std::int64_t domain) {
+  dds_domain::Selection select_config(const Params& params, const ConfigContext& ctx, std::int64_t domain) {
     namespace fs = std::filesystem;
-    const std::string in_force = dds_domain::uri_in_force(domain);
-    std::string file = params.get_string("config");
+    const std::string file = params.get_string("config");
+    std::string wanted;
     if (!file.empty()) {
       fs::path p(file);
       if (p.is_relative() && !ctx.scenario_file.empty()) p = fs::path(ctx.scenario_file).parent_path() / p;
       std::error_code ec;
       if (!fs::is_regular_file(p, ec))
         throw ConfigError("config = '" + file + "': no such file (" + p.lexically_normal().string() + ")");
-      uri_ = "file://" + fs::absolute(p, ec).lexically_normal().string();
-      if (!in_force.empty() && in_force != uri_) {
-        throw ConfigError("config = '" + file + "' cannot apply: DDS domain " + std::to_string(domain) +
-                          " already runs in this process with CYCLONEDDS_URI=" + in_force +
-                          " (Cyclone takes one configuration per domain and process): give the same file, or "
-                          "another domain");
-      }
-      setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
-      return;
+      wanted = "file://" + fs::absolute(p, ec).lexically_normal().string();
     }
-    if (!in_force.empty()) {
-      uri_ = in_force;
-      return;
-    }
-    if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {
-      uri_ = env;
-      return;
-    }
+    std::string fallback;
     std::error_code ec;
     for (const char* def : {OMNIEXEC_DDS_LOOPBACK_XML, OMNIEXEC_DDS_INSTALLED_XML}) {
-      if (fs::is_regular_file(def, ec)) {
-        uri_ = std::string("file://") + def;
-        setenv("CYCLONEDDS_URI", uri_.c_str(), 1);
-        return;
-      }
+      if (fallback.empty() && fs::is_regular_file(def, ec)) fallback = std::string("file://") + def;
     }
-    throw ConfigError("config: the loopback configuration loopback.xml is not installed (" +
-                      std::string(OMNIEXEC_DDS_INSTALLED_XML) + "); give config or CYCLONEDDS_URI");
+    dds_domain::Selection sel = dds_domain::select(domain, wanted, fallback);
+    if (!sel.conflict.empty()) {
+      throw ConfigError("config = '" + file + "' cannot apply: DDS domain " + std::to_string(domain) +
+                        " already runs in this process with CYCLONEDDS_URI=" + sel.conflict +
+                        " (Cyclone takes one configuration per domain and process): give the same file, or "
+                        "another domain");
+    }
+    if (sel.uri.empty()) {
+      throw ConfigError("config: the loopback configuration loopback.xml is not installed (" +
+                        std::string(OMNIEXEC_DDS_INSTALLED_XML) + "); give config or CYCLONEDDS_URI");
+    }
+    uri_ = sel.uri;
+    return sel;
   }
 
   void shutdown() noexcept {
