@@ -41,6 +41,7 @@
 #include "omniexec_signals.h"
 #include "realtime/spsc_ring.hpp"
 #include "realtime/triple_buffer.hpp"
+#include "sample_check.hpp"
 
 namespace omniexec::plugins {
 namespace {
@@ -570,39 +571,18 @@ class DdsJoystick final : public Task {
     }
   }
 
-  static bool finite_all(const double* v, int n) noexcept {
-    for (int i = 0; i < n; ++i)
-      if (!std::isfinite(v[i])) return false;
-    return true;
-  }
-  static bool within(const double* v, int n, double limit) noexcept {
-    for (int i = 0; i < n; ++i)
-      if (!(std::abs(v[i]) <= limit)) return false;
-    return true;
-  }
-
   void accept(const omniexec_dds_Sticks& s, const dds_sample_info_t& info, std::int64_t arrival,
               std::int64_t wall) noexcept {
-    if (!std::isfinite(s.t) || !finite_all(s.left, 2) || !finite_all(s.right, 2) || !finite_all(s.body, 2) ||
-        !finite_all(s.rate, 4) || !std::isfinite(s.valid)) {
-      non_finite_.fetch_add(1, std::memory_order_relaxed);
-      return;
+    namespace dj = dds_joystick;
+    const dj::SampleLimits limits{stick_limit_, body_limit_, rate_limit_, max_age_ns_};
+    switch (dj::check_sample(s, info.publication_handle, dj::SampleOrder{last_writer_, last_seq_}, limits, wall)) {
+      case dj::SampleVerdict::kNonFinite: non_finite_.fetch_add(1, std::memory_order_relaxed); return;
+      case dj::SampleVerdict::kOutOfRange: out_of_range_.fetch_add(1, std::memory_order_relaxed); return;
+      case dj::SampleVerdict::kOutOfOrder: out_of_order_.fetch_add(1, std::memory_order_relaxed); return;
+      case dj::SampleVerdict::kStale: stale_.fetch_add(1, std::memory_order_relaxed); return;
+      case dj::SampleVerdict::kAccept: break;
     }
-    if (!within(s.left, 2, stick_limit_) || !within(s.right, 2, stick_limit_) || !within(s.body, 2, body_limit_) ||
-        !within(s.rate, 4, rate_limit_) || (s.valid != 0.0 && s.valid != 1.0)) {
-      out_of_range_.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
-    // seq strictly increasing per writer (a restarted joystick is a new writer).
-    if (info.publication_handle == last_writer_ && s.seq <= last_seq_) {
-      out_of_order_.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
-    const double age = static_cast<double>(wall - s.stamp_ns) * 1e-9;
-    if (max_age_ns_ > 0 && std::llabs(wall - s.stamp_ns) > max_age_ns_) {
-      stale_.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
+    const double age = dj::sample_latency(s, wall);
     last_writer_ = info.publication_handle;
     last_seq_ = s.seq;
     StickFrame& f = frames_.back();
