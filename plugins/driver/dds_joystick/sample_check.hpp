@@ -9,14 +9,15 @@
 //   non-finite    a NaN or infinite t, left, right, body, rate or valid
 //   out of range  |left|, |right| > stick, |body| > body, |rate| > rate, valid not 0 or 1
 //   out of order  the same writer as the last accepted sample, seq not above its seq
-//   stale         max_age_ns > 0 and |wall_ns - stamp_ns| > max_age_ns
+//   stale         max_age_ns > 0 and |wall_ns - stamp_ns| > max_age_ns (the
+//                 difference saturated, not overflowing, for any stamp_ns)
 #pragma once
 
 #include <dds/dds.h>
 
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
+#include <limits>
 
 #include "omniexec_signals.h"
 
@@ -45,6 +46,17 @@ inline bool finite_all(const double* v, int n) noexcept {
   return true;
 }
 
+/// wall_ns - stamp_ns, saturated to the int64 range: a writer can send any
+/// stamp_ns, and the plain difference would overflow (undefined behaviour)
+/// for one more than 2^63 ns from this host's clock.
+inline std::int64_t stamp_difference(std::int64_t wall_ns, std::int64_t stamp_ns) noexcept {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(wall_ns, stamp_ns, &d)) {
+    return stamp_ns < 0 ? std::numeric_limits<std::int64_t>::max() : std::numeric_limits<std::int64_t>::min();
+  }
+  return d;
+}
+
 inline bool within(const double* v, int n, double limit) noexcept {
   for (int i = 0; i < n; ++i)
     if (!(std::abs(v[i]) <= limit)) return false;
@@ -66,14 +78,18 @@ inline SampleVerdict check_sample(const omniexec_dds_Sticks& s, dds_instance_han
   }
   // seq strictly increasing per writer (a restarted joystick is a new writer).
   if (writer == last.writer && s.seq <= last.seq) return SampleVerdict::kOutOfOrder;
-  if (limits.max_age_ns > 0 && std::llabs(wall_ns - s.stamp_ns) > limits.max_age_ns) return SampleVerdict::kStale;
+  if (limits.max_age_ns > 0) {
+    const std::int64_t d = stamp_difference(wall_ns, s.stamp_ns);
+    if (d > limits.max_age_ns || d < -limits.max_age_ns) return SampleVerdict::kStale;
+  }
   return SampleVerdict::kAccept;
 }
 
 /// The sample's latency as the task reports it (sample_latency): the
-/// receiving host's CLOCK_REALTIME `wall_ns` minus the sample's stamp_ns, s.
+/// receiving host's CLOCK_REALTIME `wall_ns` minus the sample's stamp_ns, s
+/// (saturated at about +-292 years).
 inline double sample_latency(const omniexec_dds_Sticks& s, std::int64_t wall_ns) noexcept {
-  return static_cast<double>(wall_ns - s.stamp_ns) * 1e-9;
+  return static_cast<double>(stamp_difference(wall_ns, s.stamp_ns)) * 1e-9;
 }
 
 }  // namespace omniexec::plugins::dds_joystick
