@@ -108,7 +108,7 @@ TEST(Loader, FindAllListsEveryCandidateOnce) {
   EXPECT_EQ(names, (std::vector<std::string>{
                        "omniexec_plugin_bad_abi.so", "omniexec_plugin_burn.so", "omniexec_plugin_integrator.so",
                        "omniexec_plugin_no_entry.so", "omniexec_plugin_not_a_library.so",
-                       "omniexec_plugin_relay.so", "omniexec_plugin_source.so",
+                       "omniexec_plugin_planted.so", "omniexec_plugin_relay.so", "omniexec_plugin_source.so",
                        "omniexec_plugin_wrong_name.so"}));
 }
 

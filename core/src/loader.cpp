@@ -2,8 +2,13 @@
 #include "loader.hpp"
 
 #include <dlfcn.h>
+#include <grp.h>
+#include <pwd.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -20,6 +25,49 @@ bool valid_name(std::string_view name) {
   return std::all_of(name.begin(), name.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
   });
+}
+
+std::string octal_mode(mode_t m) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%04o", static_cast<unsigned>(m & 07777));
+  return buf;
+}
+
+// Group write permission is harmless when the group is the owner's own
+// private group (same name as the owner, no other members): the Debian and
+// Ubuntu user-private-group layout with umask 002.
+bool private_group(uid_t owner, gid_t gid) {
+  const struct passwd* pw = ::getpwuid(owner);
+  const struct group* gr = ::getgrgid(gid);
+  if (pw == nullptr || gr == nullptr || pw->pw_gid != gid) return false;
+  if (std::string_view(gr->gr_name) != pw->pw_name) return false;
+  return gr->gr_mem == nullptr || gr->gr_mem[0] == nullptr;
+}
+
+// Why `path` (a plugin file, or a folder on the way to it) could have been
+// written by someone else than root or this user; "" when it could not.
+// `leaf_folder`: the folder holding the plugin, where even the sticky bit
+// does not help (anyone may add a new file to /tmp).
+std::string unsafe_because(const fs::path& path, bool is_file, bool leaf_folder) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return "";  // not there: nothing to trust
+  const uid_t me = ::geteuid();
+  if (st.st_uid != 0 && st.st_uid != me) {
+    const struct passwd* pw = ::getpwuid(st.st_uid);
+    return std::string(is_file ? "file " : "folder ") + path.string() + " is owned by " +
+           (pw ? pw->pw_name : "uid " + std::to_string(st.st_uid)) + ", neither root nor you";
+  }
+  const bool sticky_ok = !is_file && !leaf_folder && (st.st_mode & S_ISVTX) != 0;
+  if ((st.st_mode & S_IWOTH) != 0 && !sticky_ok) {
+    return std::string(is_file ? "file " : "folder ") + path.string() + " is writable by others (mode " +
+           octal_mode(st.st_mode) + ")";
+  }
+  if ((st.st_mode & S_IWGRP) != 0 && !sticky_ok && !private_group(st.st_uid, st.st_gid)) {
+    const struct group* gr = ::getgrgid(st.st_gid);
+    return std::string(is_file ? "file " : "folder ") + path.string() + " is writable by group " +
+           (gr ? gr->gr_name : std::to_string(st.st_gid)) + " (mode " + octal_mode(st.st_mode) + ")";
+  }
+  return "";
 }
 
 std::string join(const std::vector<std::string>& v, std::string_view sep) {
@@ -139,7 +187,28 @@ std::shared_ptr<LoadedPlugin> PluginLoader::load(std::string_view full_name) {
   throw LoadError(msg.str());
 }
 
+std::string PluginLoader::trust_problem(const std::string& path) {
+  std::error_code ec;
+  const fs::path file = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  if (std::string why = unsafe_because(file, true, false); !why.empty()) return why;
+  bool leaf = true;
+  for (fs::path dir = file.parent_path();; dir = dir.parent_path()) {
+    if (std::string why = unsafe_because(dir, false, leaf); !why.empty()) return why;
+    leaf = false;
+    if (dir == dir.root_path() || dir.empty()) break;
+  }
+  return "";
+}
+
 std::shared_ptr<LoadedPlugin> PluginLoader::load_file(const std::string& path) {
+  // Before dlopen(): a library's constructors run as soon as it is mapped,
+  // so one that someone else could have planted is never opened (the rule
+  // of ssh's StrictModes and sudo's plugin loader).
+  if (std::string why = trust_problem(path); !why.empty()) {
+    throw LoadError("refused plugin library " + path + ": " + why +
+                    "; plugins are loaded only from files and folders that no one but root and "
+                    "you can write (docs/architecture.md, \"The plugin host and loader\")");
+  }
   dlerror();
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {

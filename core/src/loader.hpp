@@ -55,8 +55,15 @@ class PluginLoader {
   /// LoadError naming the folders searched, the ABI versions, the missing
   /// symbol or the dlopen error.
   std::shared_ptr<LoadedPlugin> load(std::string_view name);
-  /// Load one file by path (no caching).
+  /// Load one file by path (no caching). Refuses, before dlopen(), a file
+  /// that someone else than root or this user could have written or
+  /// replaced (trust_problem()).
   std::shared_ptr<LoadedPlugin> load_file(const std::string& path);
+  /// "" when `path` and every folder above it can be written only by root
+  /// or this user (group write allowed for the owner's private group; a
+  /// sticky folder such as /tmp above, not as, the plugin's own folder);
+  /// otherwise why not.
+  static std::string trust_problem(const std::string& path);
   /// Every plugin library file found on the search path (first one wins for
   /// a name found twice), sorted by name.
   std::vector<std::string> find_all() const;
