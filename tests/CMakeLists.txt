@@ -43,8 +43,10 @@ if(OMNIEXEC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(scheduler_bench bench/scheduler_bench.cpp)
   target_link_libraries(scheduler_bench PRIVATE omniexec_internal benchmark::benchmark)
-  target_compile_definitions(scheduler_bench PRIVATE OMNIEXEC_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins")
-  add_dependencies(scheduler_bench omniexec_test_plugins)
+  target_compile_definitions(scheduler_bench PRIVATE OMNIEXEC_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins"
+    OMNIEXEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(scheduler_bench omniexec_test_plugins omniexec_plugin_cvode omniexec_plugin_momentum
+    omniexec_plugin_impedance omniexec_plugin_omni_static omniexec_plugin_servo_lag)
   if(TARGET omniexec_dds)
     # DdsBridge::on_tick per tick at 1 kHz, native topics and ROS 2 mirrors (numbers only).
     add_executable(dds_tick_bench bench/dds_tick_bench.cpp)
@@ -89,6 +91,13 @@ if(TARGET omniexec_dds)
   set_tests_properties(dds_test remote_joystick_test dds_ros2_test dds_monitor_test
     PROPERTIES RESOURCE_LOCK cyclone_dds_processes)
 endif()
+# Faults and hostile input through the real binary: full disks (tmpfs, where
+# mounting is permitted), file size limits, plot text, names, durations,
+# non-finite values, FIFOs, planted plugins.
+omniexec_core_test(faults_test SOURCES faults_test.cpp LABELS "cli;faults")
+add_dependencies(faults_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
+  omniexec_plugin_omni_static omniexec_plugin_finger omniexec_plugin_rc_admittance omniexec_plugin_pid
+  omniexec_plugin_msd omniexec_plugin_servo_lag)
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)
 add_dependencies(envelope_test omniexec_plugin_omni_static)

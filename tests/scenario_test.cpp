@@ -128,7 +128,7 @@ TEST(Scenario, MissingAndBadValues) {
 TEST(Scenario, UnknownParameterListsTheDeclaredOnes) {
   const std::string err = error_of("unkparam", kBase + "      gian: 3\n");
   EXPECT_NE(err.find("unkparam.yaml:15:7: tasks.a.params.gian: plugin relay has no parameter 'gian' "
-                     "(it has: gain, offset, fail_configure, count, label, weights, mass)"),
+                     "(it has: gain, offset, fail_configure, count, label, weights, mass, nan_at)"),
             std::string::npos) << err;
 }
 

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 #include <unistd.h>
@@ -70,6 +71,57 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::string
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = read_file(base + ".out");
+  r.err = read_file(base + ".err");
+  return r;
+}
+
+/// Run the real omniexec binary without a shell, with an optional file size
+/// limit (RLIMIT_FSIZE, bytes; 0 = none) and a time limit: a run still going
+/// after `timeout_s` is killed and reported as code -2 (a hang).
+inline CliResult run_cli_limited(const std::vector<std::string>& args, std::uint64_t fsize_limit,
+                                 double timeout_s, const std::string& tag = "cli_limited") {
+  static int counter = 0;
+  auto dir = std::filesystem::path(OMNIEXEC_BINARY_DIR) / "tests" / "tmp" / "cli_capture";
+  std::filesystem::create_directories(dir);
+  const std::string base = (dir / (tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++))).string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = ::open((base + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open((base + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int in = ::open("/dev/null", O_RDONLY);
+    dup2(in, 0);
+    dup2(out, 1);
+    dup2(err, 2);
+    if (fsize_limit > 0) {
+      struct rlimit rl {static_cast<rlim_t>(fsize_limit), static_cast<rlim_t>(fsize_limit)};
+      setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    std::vector<std::string> all{"omniexec"};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(omniexec_binary().c_str(), argv.data());
+    _exit(127);
+  }
+  CliResult r;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (true) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) {
+      r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      break;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      r.code = -2;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   r.out = read_file(base + ".out");
   r.err = read_file(base + ".err");
   return r;

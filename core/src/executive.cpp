@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <set>
@@ -46,6 +47,79 @@ struct SwapSlot {
   bool done = false;
 };
 
+/// Parts of the bus (offsets and lengths in doubles) whose values must be
+/// finite: the fields of a set of ports that declare no NaN meaning
+/// (FieldInfo::nan). Fields with a NaN meaning may be NaN, never infinite.
+struct FiniteGuard {
+  struct Range {
+    std::uint32_t offset = 0, n = 0;
+  };
+  std::vector<Range> finite;   // no NaN, no infinity
+  std::vector<Range> no_inf;   // NaN allowed (it means something), no infinity
+
+  void add(std::size_t slot_offset, SignalType type) {
+    for (const auto& f : signal_type_info(type).fields) {
+      auto& list = f.nan[0] == '\0' ? finite : no_inf;
+      const auto off = static_cast<std::uint32_t>(slot_offset + f.offset);
+      if (!list.empty() && list.back().offset + list.back().n == off) {
+        list.back().n += f.count;  // contiguous with the previous field
+      } else {
+        list.push_back({off, f.count});
+      }
+    }
+  }
+  bool empty() const noexcept { return finite.empty() && no_inf.empty(); }
+
+  // A double is NaN or infinite when its exponent bits are all ones. Adding
+  // one to the exponent field carries into the sign bit exactly then, so
+  // OR-ing (bits & exponent) + (1 << 52) over a range tests it with integer
+  // operations that the compiler vectorises (no branch per element).
+  static constexpr std::uint64_t kExp = 0x7FF0000000000000ull;
+  static constexpr std::uint64_t kExpOne = 0x0010000000000000ull;
+  static std::uint64_t bits(const double* p) noexcept {
+    std::uint64_t b;
+    std::memcpy(&b, p, sizeof b);
+    return b;
+  }
+  static bool is_inf_bits(std::uint64_t b) noexcept { return (b & ~(1ull << 63)) == kExp; }
+
+  /// Real-time: true when every guarded value is as declared.
+  bool ok(const double* bus) const noexcept {
+    std::uint64_t acc = 0;
+    for (const Range& r : finite) {
+      const double* p = bus + r.offset;
+      for (std::uint32_t i = 0; i < r.n; ++i) acc |= (bits(p + i) & kExp) + kExpOne;
+    }
+    if ((acc >> 63) != 0) return false;
+    for (const Range& r : no_inf) {
+      for (std::uint32_t i = 0; i < r.n; ++i) {
+        if (is_inf_bits(bits(bus + r.offset + i))) return false;
+      }
+    }
+    return true;
+  }
+  /// Real-time: bus index of the first value that is not as declared, or -1.
+  std::int64_t first_bad(const double* bus) const noexcept {
+    std::int64_t best = -1;
+    for (const Range& r : finite) {
+      for (std::uint32_t i = 0; i < r.n; ++i) {
+        if (!std::isfinite(bus[r.offset + i])) {
+          const auto at = static_cast<std::int64_t>(r.offset + i);
+          if (best < 0 || at < best) best = at;
+          break;
+        }
+      }
+    }
+    for (const Range& r : no_inf) {
+      for (std::uint32_t i = 0; i < r.n; ++i) {
+        const auto at = static_cast<std::int64_t>(r.offset + i);
+        if (is_inf_bits(bits(bus + r.offset + i)) && (best < 0 || at < best)) best = at;
+      }
+    }
+    return best;
+  }
+};
+
 struct Instance {
   std::shared_ptr<LoadedPlugin> lib;  // declared first: destroyed last
   std::unique_ptr<Task> task;
@@ -56,7 +130,11 @@ struct Instance {
   std::int64_t divisor = 1;
   double dt = 0;
   Histogram timing;
-  std::string plugins_run;  // "impedance" or, after swaps, "impedance>pd_geometric"
+  /// The plugin stepping now: config.plugin, or after a swap the swapped-in
+  /// one's (a pointer, so the swap on the tick assigns no string).
+  const std::string* running = nullptr;
+  const std::string& task_plugin_now() const { return running ? *running : config.plugin; }
+  FiniteGuard outputs_guard;  // this instance's outputs (tasks: after step; plant: after advance)
 };
 
 struct SetOp {
@@ -122,7 +200,10 @@ std::int64_t divisor_of(double base, double rate) {
 }
 
 std::int64_t tick_at(double t, double rate) {
-  return static_cast<std::int64_t>(std::ceil(t * rate - 1e-6));
+  // Times past any run (a run has at most 2^53 ticks) map to a tick that is
+  // never reached, without overflowing the conversion.
+  const double k = std::ceil(t * rate - 1e-6);
+  return k < 9.1e18 ? static_cast<std::int64_t>(k) : std::numeric_limits<std::int64_t>::max();
 }
 
 }  // namespace
@@ -172,6 +253,13 @@ struct Executive::Impl {
   bool started = false;
   bool clock_started = false;
   bool failed = false;
+  /// Why the run failed on the tick (finish() turns it into `error`).
+  enum class Failure { kNone, kPlant, kNonFiniteTask, kNonFinitePlant, kLog } failure = Failure::kNone;
+  std::int64_t fault_tick = 0;       // tick of the failure
+  std::int64_t fault_index = -1;     // bus index of the first non-finite value
+  double fault_value = 0;
+  const Instance* fault_source = nullptr;
+  ExecutiveOptions options;
   bool finished = false;
   bool interrupted = false;
   int stop_signal = 0;
@@ -180,6 +268,21 @@ struct Executive::Impl {
   TickObserver* observer = nullptr;  // not owned
   std::int64_t last_tick_ns = 0;     // compute time of the previous tick
   std::int64_t last_wakeup_ns = 0;   // paced clocks: wake-up latency of this tick
+
+  /// Real-time: remember the first non-finite value of `source`'s outputs.
+  void note_nonfinite(Failure kind, const Instance& source, std::int64_t k) noexcept {
+    failure = kind;
+    fault_tick = k;
+    fault_source = &source;
+    fault_index = source.outputs_guard.first_bad(bus.data());
+    fault_value = fault_index >= 0 ? bus[static_cast<std::size_t>(fault_index)] : 0.0;
+  }
+  /// "signal.field.component" of a bus index (non-real-time).
+  std::string bus_name(std::int64_t index) const;
+  /// The error text of `failure` (non-real-time).
+  std::string failure_text() const;
+  /// Every plugin's deactivate(): tasks, waiting swap replacements, plant.
+  void deactivate_all() noexcept;
 
   SignalSlot* find_slot(const std::string& name) {
     for (auto& s : slots) {
@@ -528,7 +631,7 @@ void Executive::Impl::allocate_and_bind() {
   // Quaternion fields start as identity, not as the zero quaternion.
   for (auto& s : slots) {
     for (const auto& f : signal_type_info(s.type).fields) {
-      if (f.count == 4 && f.name[0] == 'q') bus[s.offset + f.offset] = 1.0;
+      if (f.kind == FieldKind::Quaternion) bus[s.offset + f.offset] = 1.0;
     }
   }
   for (const auto& d : scenario.signals) {
@@ -556,6 +659,7 @@ void Executive::Impl::allocate_and_bind() {
     for (const auto& p : inst.lib->spec().outputs()) {
       SignalSlot* s = find_slot(signal_of(inst, p.name));
       inst.ports.bind(p.name, p.type, false, bus.data() + s->offset, true);
+      if (options.check_finite) inst.outputs_guard.add(s->offset, p.type);
     }
   };
   bind(*plant);
@@ -793,7 +897,50 @@ void Executive::Impl::setup_record() {
   for (const auto& d : scenario.derived) columns.push_back("derived." + d.name + " [" + d.unit + "]");
 }
 
-Executive::Executive(Scenario scenario, PluginLoader& loader) : impl_(std::make_unique<Impl>()) {
+std::string Executive::Impl::bus_name(std::int64_t index) const {
+  for (const auto& s : slots) {
+    const std::size_t n = signal_type_info(s.type).doubles;
+    if (index < static_cast<std::int64_t>(s.offset) || index >= static_cast<std::int64_t>(s.offset + n)) continue;
+    const std::size_t in_slot = static_cast<std::size_t>(index) - s.offset;
+    for (const auto& f : signal_type_info(s.type).fields) {
+      if (in_slot < f.offset || in_slot >= static_cast<std::size_t>(f.offset + f.count)) continue;
+      std::string name = s.name + "." + f.name;
+      if (f.count > 1) {
+        char buf[8];
+        name += "." + std::string(component_name(f, static_cast<int>(in_slot - f.offset), buf));
+      }
+      return name;
+    }
+  }
+  return "bus[" + std::to_string(index) + "]";
+}
+
+std::string Executive::Impl::failure_text() const {
+  const std::string at = "at t = " + format_double(static_cast<double>(fault_tick) / scenario.rate_hz) + " s";
+  switch (failure) {
+    case Failure::kNone:
+      return "";
+    case Failure::kPlant:
+      return "plant failed " + at + ": " + plant->plant->failure_reason();
+    case Failure::kLog:
+      return "the log could not be written, run stopped " + at + ": " + recorder->error();
+    case Failure::kNonFiniteTask:
+    case Failure::kNonFinitePlant: {
+      const std::string who = failure == Failure::kNonFinitePlant
+                                  ? "plant (plugin " + fault_source->config.plugin + ")"
+                                  : "task " + fault_source->config.instance + " (plugin " +
+                                        fault_source->task_plugin_now() + ")";
+      return "non-finite output " + at + ": " + who + " wrote " + bus_name(fault_index) + " = " +
+             format_double(fault_value) +
+             " (a NaN or infinity where the signal declares none; the run stops at the first one)";
+    }
+  }
+  return "";
+}
+
+Executive::Executive(Scenario scenario, PluginLoader& loader, ExecutiveOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
   impl_->scenario = std::move(scenario);
   impl_->build(loader);
 }
@@ -865,17 +1012,35 @@ std::string Executive::describe_wiring() const {
   return o.str();
 }
 
+void Executive::Impl::deactivate_all() noexcept {
+  for (auto& t : tasks) t->task->deactivate();
+  for (auto& slot : swaps) {
+    if (slot->task) slot->task->deactivate();
+  }
+  plant->plant->deactivate();
+}
+
 void Executive::start(const std::string& log_path) {
   Impl& m = *impl_;
-  StepContext ctx;
-  ctx.dt = m.period;
-  m.plant->plant->activate(ctx);
-  for (auto& t : m.tasks) {
-    ctx.dt = t->dt;
-    t->task->activate(ctx);
-  }
-  for (auto& slot : m.swaps) {
-    if (slot->task) slot->task->activate(ctx);
+  // Activation may still refuse (ConfigError or any exception): bad input,
+  // reported like a refused configure(), with the plugin's place.
+  const Instance* activating = m.plant.get();
+  try {
+    StepContext ctx;
+    ctx.dt = m.period;
+    m.plant->plant->activate(ctx);
+    for (auto& t : m.tasks) {
+      activating = t.get();
+      ctx.dt = t->dt;
+      t->task->activate(ctx);
+    }
+    for (auto& slot : m.swaps) {
+      if (slot->task) slot->task->activate(ctx);
+    }
+  } catch (const std::exception& e) {
+    m.deactivate_all();
+    m.loc().fail(activating->config.node, activating->config.key,
+                 "plugin " + activating->config.plugin + " refused to activate: " + e.what());
   }
   for (const auto& c : m.delay_copies) {
     std::copy(m.bus.data() + c.from, m.bus.data() + c.from + c.n, m.bus.data() + c.to);
@@ -884,8 +1049,7 @@ void Executive::start(const std::string& log_path) {
     try {
       m.recorder = std::make_unique<Recorder>(log_path, m.columns, 1 << 14);
     } catch (...) {
-      for (auto& t : m.tasks) t->task->deactivate();
-      m.plant->plant->deactivate();
+      m.deactivate_all();
       throw;
     }
   }
@@ -900,8 +1064,7 @@ void Executive::start(const std::string& log_path) {
     if (m.scenario.require_realtime && !m.rt_report.all_granted()) {
       std::string why;
       for (const auto& r : m.rt_report.refusals) why += "\n  " + r;
-      for (auto& t : m.tasks) t->task->deactivate();
-      m.plant->plant->deactivate();
+      m.deactivate_all();
       if (m.recorder) m.recorder->close();
       throw ScenarioError(m.scenario.file + ": require_realtime is true but the system refused:" + why);
     }
@@ -913,6 +1076,14 @@ void Executive::start(const std::string& log_path) {
 bool Executive::tick() noexcept {
   Impl& m = *impl_;
   if (!m.started || m.finished || m.failed || m.tick > m.n_ticks) return false;
+  // The log cannot be written any more (full disk, size limit): end the run
+  // rather than run on without a record.
+  if (m.recorder && m.recorder->failed()) {
+    m.failure = Impl::Failure::kLog;
+    m.fault_tick = m.tick;
+    m.failed = true;
+    return false;
+  }
   const std::int64_t k = m.tick;
   const std::int64_t tick_start = monotonic_ns();
   const ThreadAllocationCounts allocations_before = thread_allocation_counts();
@@ -937,6 +1108,7 @@ bool Executive::tick() noexcept {
         SwapSlot& slot = *m.swaps[ev.swap];
         if (slot.task) {
           ev.target->task.swap(slot.task);  // one pointer exchange
+          ev.target->running = &slot.config.plugin;
           ev.target->task->hand_over(StepContext{k, m.t, ev.target->dt});
           slot.done = true;
         }
@@ -959,6 +1131,11 @@ bool Executive::tick() noexcept {
     if (k % inst.divisor != 0) continue;
     const StepContext ctx{k, m.t, inst.dt};
     inst.task->step(ctx);
+    // A non-finite output fails the run at this tick: the rest of the tick
+    // (its log row included) still runs, the plant does not advance.
+    if (!inst.outputs_guard.ok(m.bus.data()) && m.failure == Impl::Failure::kNone) {
+      m.note_nonfinite(Impl::Failure::kNonFiniteTask, inst, k);
+    }
     const std::int64_t t_now = monotonic_ns();
     inst.timing.record(t_now - t_prev);
     t_prev = t_now;
@@ -996,24 +1173,26 @@ bool Executive::tick() noexcept {
   }
 
   // 4. plant
-  if (k < m.n_ticks) {
+  if (m.failure == Impl::Failure::kNone && k < m.n_ticks) {
     StepContext ctx{k, m.t, m.period};
     const std::int64_t t0 = monotonic_ns();
     const bool ok = m.plant->plant->advance(ctx);
     m.plant->timing.record(monotonic_ns() - t0);
     if (!ok) {
-      m.failed = true;
-      m.count_allocations(allocations_before);
-      m.last_tick_ns = monotonic_ns() - tick_start;
-      m.tick_timing.record(m.last_tick_ns);
-      ++m.tick;
-      return false;
+      m.failure = Impl::Failure::kPlant;
+      m.fault_tick = k;
+    } else if (!m.plant->outputs_guard.ok(m.bus.data())) {
+      m.note_nonfinite(Impl::Failure::kNonFinitePlant, *m.plant, k);
     }
   }
   m.count_allocations(allocations_before);
   m.last_tick_ns = monotonic_ns() - tick_start;
   m.tick_timing.record(m.last_tick_ns);
   ++m.tick;
+  if (m.failure != Impl::Failure::kNone) {
+    m.failed = true;
+    return false;
+  }
   return m.tick <= m.n_ticks;
 }
 
@@ -1025,23 +1204,31 @@ void Executive::run(const std::atomic<int>* stop) {
     m.clock->start(m.period);
     m.clock_started = true;
   }
+  auto stop_requested = [&] {
+    if (stop == nullptr) return false;
+    if (int sig = stop->load(std::memory_order_relaxed); sig != 0) {
+      m.interrupted = true;
+      m.stop_signal = sig;
+      return true;
+    }
+    return false;
+  };
   while (m.tick <= m.n_ticks && !m.failed) {
-    if (stop != nullptr) {
-      if (int sig = stop->load(std::memory_order_relaxed); sig != 0) {
-        m.interrupted = true;
-        m.stop_signal = sig;
-        break;
-      }
-    }
+    if (stop_requested()) break;
     // Virtual time: never drop a row; wait for the writer between ticks (the
-    // recorder's, and a tick observer's such as the DDS bridge).
+    // recorder's, and a tick observer's such as the DDS bridge). A writer
+    // that failed never drains: tick() then ends the run.
     if (!m.clock->paced() && m.recorder && m.tick % m.record_divisor == 0) {
-      while (m.recorder->full()) std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-    if (!m.clock->paced() && m.observer != nullptr) {
-      while (m.observer->backlogged() && !(stop != nullptr && stop->load() != 0)) {
+      while (m.recorder->full() && !m.recorder->failed() && !stop_requested()) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
+      if (m.interrupted) break;
+    }
+    if (!m.clock->paced() && m.observer != nullptr) {
+      while (m.observer->backlogged() && !stop_requested()) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      if (m.interrupted) break;
     }
     if (!m.clock->paced()) {
       if (!tick()) break;
@@ -1112,12 +1299,8 @@ RunSummary Executive::finish() {
   RunSummary r;
   if (!m.finished) {
     m.wall_end_ns = monotonic_ns();
-    if (m.failed) m.error = "plant failed at t = " + format_double(m.t) + " s: " + m.plant->plant->failure_reason();
-    for (auto& t : m.tasks) t->task->deactivate();
-    for (auto& slot : m.swaps) {
-      if (slot->task) slot->task->deactivate();
-    }
-    m.plant->plant->deactivate();
+    if (m.failed) m.error = m.failure_text();
+    m.deactivate_all();
     if (m.recorder && !m.recorder->close() && m.error.empty()) m.error = m.recorder->error();
     m.finished = true;
   }
@@ -1245,6 +1428,12 @@ std::string summary_json(const Scenario& s, const RunSummary& r) {
   } else {
     j.value("error", r.error);
   }
+  // Every reason the run is not ok apart from expectations: the run's error,
+  // then each output that could not be written.
+  j.begin_array("errors");
+  if (!r.error.empty()) j.value("", r.error);
+  for (const auto& e : r.output_errors) j.value("", e);
+  j.end_array();
   j.begin_object("log");
   j.value("file", r.log_path);
   j.value("rows", r.log_rows);

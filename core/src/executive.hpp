@@ -56,7 +56,11 @@ struct RunSummary {
   bool ok = false;
   bool interrupted = false;
   int signal = 0;
-  std::string error;
+  std::string error;  ///< why the run failed ("" when it did not)
+  /// Outputs that could not be written after the run (tables, plots, the
+  /// summary, the report): one line each, "<path>: <reason>". Any makes ok
+  /// false. Filled by the program that writes them (the CLI).
+  std::vector<std::string> output_errors;
   std::int64_t ticks = 0;
   double sim_time_s = 0;
   double wall_time_s = 0;
@@ -109,11 +113,19 @@ class TickObserver {
   virtual bool backlogged() const noexcept { return false; }
 };
 
+/// Choices of the program that builds the executive, not of the scenario.
+struct ExecutiveOptions {
+  /// Stop the run at the first non-finite task output, plant input or plant
+  /// output (docs/timing.md, "Non-finite values"). Off only to measure what
+  /// the check costs (tests/bench/scheduler_bench.cpp).
+  bool check_finite = true;
+};
+
 class Executive {
  public:
   /// Build and configure everything; throws ScenarioError (bad scenario,
   /// plugin, parameter or wiring: the message names file:line and key).
-  Executive(Scenario scenario, PluginLoader& loader);
+  Executive(Scenario scenario, PluginLoader& loader, ExecutiveOptions options = {});
   ~Executive();
   Executive(const Executive&) = delete;
   Executive& operator=(const Executive&) = delete;

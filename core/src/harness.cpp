@@ -74,7 +74,7 @@ PluginHarness::PluginHarness(std::string plugin, std::string params_yaml, Harnes
       auto& data = m.storage[p.name];
       data.assign(info.doubles, 0.0);
       for (const auto& f : info.fields) {
-        if (f.count == 4 && f.name[0] == 'q') data[f.offset] = 1.0;  // identity quaternions
+        if (f.kind == FieldKind::Quaternion) data[f.offset] = 1.0;  // identity quaternions
       }
       m.ports.bind(p.name, p.type, input, data.data(), true);
     }

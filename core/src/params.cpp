@@ -125,7 +125,7 @@ ParamSet validate_params(const PluginSpec& spec, const std::string& plugin,
   if (params.IsDefined() && !params.IsNull()) {
     if (!params.IsMap()) loc.fail(params, sources.key, "expected a map of parameter values");
     for (const auto& kv : params) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = read_key(loc, kv.first, sources.key);
       const ParamSpec* ps = nullptr;
       for (const auto& p : spec.params()) {
         if (p.name == name) ps = &p;

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -53,17 +54,25 @@ bool RowRing::pop(double* row) noexcept {
 }
 
 namespace {
-bool write_all(int fd, const std::string& text) {
+/// Write all of `text`, repeating on partial writes and EINTR. Returns the
+/// bytes written: text.size(), or fewer with errno set (a write that wrote
+/// nothing without an error, e.g. at a file size limit, is ENOSPC's twin:
+/// reported as EFBIG).
+std::size_t write_all(int fd, const std::string& text) {
   std::size_t off = 0;
   while (off < text.size()) {
     ssize_t n = ::write(fd, text.data() + off, text.size() - off);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return false;
+      return off;
+    }
+    if (n == 0) {
+      errno = EFBIG;
+      return off;
     }
     off += static_cast<std::size_t>(n);
   }
-  return true;
+  return off;
 }
 }  // namespace
 
@@ -80,10 +89,21 @@ Recorder::Recorder(const std::string& path, std::vector<std::string> columns,
     header += columns_[i];
   }
   header += '\n';
-  if (!write_all(fd_, header)) {
-    throw std::runtime_error("cannot write log file '" + path + "': " + std::strerror(errno));
+  if (write_all(fd_, header) != header.size()) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    ::unlink(path.c_str());  // no log without its header
+    throw std::runtime_error(path + ": " + std::strerror(err) + " (writing the log's header)");
   }
+  bytes_whole_ = header.size();
   thread_ = std::thread([this] { run(); });
+}
+
+void Recorder::fail(const std::string& what, int err) {
+  error_ = path_ + ": " + std::strerror(err) + " (" + what + "; the log holds " +
+           std::to_string(rows_written_.load()) + " whole rows)";
+  failed_.store(true, std::memory_order_release);
 }
 
 Recorder::~Recorder() { close(); }
@@ -109,10 +129,24 @@ bool Recorder::drain(std::string& buffer) {
     if (buffer.size() > (1u << 20)) break;  // keep chunks bounded
   }
   if (buffer.empty()) return true;
-  if (!write_all(fd_, buffer)) {
-    error_ = "writing log file '" + path_ + "' failed: " + std::strerror(errno);
+  const std::size_t written = write_all(fd_, buffer);
+  if (written != buffer.size()) {
+    const int err = errno;
+    // Keep the whole rows of what was written and cut the partial one, so
+    // the file holds whole rows only and rows_written() counts them.
+    const std::size_t last_newline = buffer.rfind('\n', written == 0 ? 0 : written - 1);
+    const std::size_t keep = (written == 0 || last_newline == std::string::npos) ? 0 : last_newline + 1;
+    rows_written_.fetch_add(static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(keep), '\n')));
+    bytes_whole_ += keep;
+    if (::ftruncate(fd_, static_cast<off_t>(bytes_whole_)) != 0) {
+      const int terr = errno;
+      fail("writing the log, and cutting its partial last row failed too: " + std::string(std::strerror(terr)), err);
+      return false;
+    }
+    fail("writing the log", err);
     return false;
   }
+  bytes_whole_ += written;
   rows_written_.fetch_add(n);
   return true;
 }
@@ -138,10 +172,8 @@ bool Recorder::close() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   if (fd_ >= 0) {
-    if (::fsync(fd_) != 0 && errno != EINVAL && error_.empty()) {
-      error_ = "fsync of log file '" + path_ + "' failed: " + std::strerror(errno);
-    }
-    ::close(fd_);
+    if (::fsync(fd_) != 0 && errno != EINVAL && error_.empty()) fail("fsync of the log", errno);
+    if (::close(fd_) != 0 && error_.empty()) fail("closing the log", errno);
     fd_ = -1;
   }
   return error_.empty();

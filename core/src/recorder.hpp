@@ -2,7 +2,10 @@
 // The recorder: the tick pushes fixed-width rows of doubles into a
 // preallocated single-producer single-consumer ring; a writer thread formats
 // them as CSV and writes whole rows with write(2), so the file on disk only
-// ever holds complete rows, whatever stops the run.
+// ever holds complete rows, whatever stops the run. When a write fails (a
+// full disk, a file size limit, an I/O error) the file is cut back to its
+// last whole row, rows_written() is the number of rows it holds, and the
+// writer stops: failed() tells the tick side, which must end the run.
 #pragma once
 
 #include <atomic>
@@ -59,6 +62,11 @@ class Recorder {
   /// Drain everything and close the file. Idempotent. Returns false and sets
   /// error() when a write failed.
   bool close();
+  /// Real-time: true once a write has failed (the writer thread has stopped;
+  /// nothing pushed after that reaches the file). error() is then set.
+  bool failed() const noexcept { return failed_.load(std::memory_order_acquire); }
+  /// The reason of a failure: "<path>: <system error> (...)"; "" when none.
+  /// Read it after failed() returned true, or after close().
   const std::string& error() const { return error_; }
   std::uint64_t rows_written() const { return rows_written_.load(); }
   const std::string& path() const { return path_; }
@@ -66,12 +74,15 @@ class Recorder {
  private:
   void run();
   bool drain(std::string& buffer);
+  void fail(const std::string& what, int err);
   std::string path_;
   std::vector<std::string> columns_;
   RowRing ring_;
   int fd_ = -1;
   std::thread thread_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> failed_{false};
+  std::uint64_t bytes_whole_ = 0;  // writer thread: file size after the last whole row
   std::atomic<std::uint64_t> rows_pushed_{0};
   std::atomic<std::uint64_t> rows_written_{0};
   bool closed_ = false;

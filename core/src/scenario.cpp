@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <cstdio>
 #include <sstream>
 
 namespace omniexec {
@@ -22,15 +22,77 @@ void quaternion_from_rpy(double roll, double pitch, double yaw, double q[4]) {
 
 namespace {
 
-YAML::Node load_yaml_file(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(std::string("cannot open ") + what + " '" + path + "'");
-  try {
-    return YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+constexpr double kMaxTicks = 9007199254740992.0;  // 2^53
+
+}  // namespace
+
+bool file_name_ok(const std::string& n) {
+  if (n.empty() || n.size() > 64 || n[0] == '.' || n[0] == '-') return false;
+  return std::all_of(n.begin(), n.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
+  });
+}
+
+namespace {
+
+// A name of a task, a signal or a port: [A-Za-z_][A-Za-z0-9_]*, at most 64
+// characters. Names reach log headers, expressions, plot labels and DDS.
+bool identifier_ok(const std::string& n) {
+  if (n.empty() || n.size() > 64 || (n[0] >= '0' && n[0] <= '9')) return false;
+  return std::all_of(n.begin(), n.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+// Free text that reaches plots and reports (titles, labels): no control
+// characters (a newline would start a new gnuplot command). Returns the
+// index of the first one, or npos.
+std::size_t control_char_at(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) return i;
   }
+  return std::string::npos;
+}
+
+std::string printable(const std::string& n);
+
+// A string that reaches plots, tables or the console: no control characters.
+std::string read_text(const Locator& loc, const YAML::Node& n, const std::string& key) {
+  std::string text = read_string(loc, n, key);
+  if (const std::size_t at = control_char_at(text); at != std::string::npos) {
+    loc.fail(n, key,
+             "'" + printable(text) + "' holds a control character at offset " + std::to_string(at) +
+                 " (text that reaches plots and reports is one line of printable characters)");
+  }
+  return text;
+}
+
+// A task or signal name (identifier_ok), or fail naming the rule.
+std::string read_name(const Locator& loc, const YAML::Node& n, const std::string& key,
+                      const std::string& text, const char* what) {
+  if (!identifier_ok(text)) {
+    loc.fail(n, key,
+             std::string("'") + printable(text) + "' is not a valid " + what +
+                 " name: 1 to 64 of A-Z a-z 0-9 _, not starting with a digit");
+  }
+  return text;
+}
+
+// A name for messages: control characters shown as \xNN, cut to 80 characters.
+std::string printable(const std::string& n) {
+  std::string out;
+  for (unsigned char c : n.substr(0, 80)) {
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return n.size() > 80 ? out + "..." : out;
 }
 
 // Apply "a.b.c=value": walk maps, creating missing keys.
@@ -100,8 +162,9 @@ std::map<std::string, std::string> read_remap(const Locator& loc, const YAML::No
   if (!present(n)) return out;
   if (!n.IsMap()) loc.fail(n, key, "expected a map port: signal");
   for (const auto& kv : n) {
-    out[kv.first.as<std::string>()] =
-        read_string(loc, kv.second, join_key(key, kv.first.as<std::string>()));
+    const std::string port = read_key(loc, kv.first, key);
+    const std::string k = join_key(key, port);
+    out[port] = read_name(loc, kv.second, k, read_string(loc, kv.second, k), "signal");
   }
   return out;
 }
@@ -140,9 +203,10 @@ PluginConfig read_plugin(const Locator& loc, const YAML::Node& n, const std::str
 
 }  // namespace
 
-FieldAssignment parse_assignment(const Locator& loc, const std::string& signal, SignalType type,
-                                 const std::string& field_key, const YAML::Node& value,
-                                 const std::string& key) {
+namespace {
+FieldAssignment read_assignment(const Locator& loc, const std::string& signal, SignalType type,
+                                const std::string& field_key, const YAML::Node& value,
+                                const std::string& key) {
   const SignalTypeInfo& info = signal_type_info(type);
   FieldAssignment a;
   a.signal = signal;
@@ -197,7 +261,7 @@ FieldAssignment parse_assignment(const Locator& loc, const std::string& signal, 
     a.values = {read_double(loc, value, key)};
     return a;
   }
-  if (f->count == 4 && value.IsMap()) {
+  if (f->kind == FieldKind::Quaternion && value.IsMap()) {
     check_keys(loc, value, key, {"rpy"});
     auto rpy = read_doubles(loc, value["rpy"], key + ".rpy");
     if (rpy.size() != 3) loc.fail(value["rpy"], key + ".rpy", "expected [roll, pitch, yaw] in rad");
@@ -207,7 +271,7 @@ FieldAssignment parse_assignment(const Locator& loc, const std::string& signal, 
   }
   if (f->count == 1) {
     a.values = {read_double(loc, value, key)};
-  } else if (f->count == 4 && f->name[0] == 'q') {
+  } else if (f->kind == FieldKind::Quaternion) {
     // A quaternion as 4 numbers: must be unit (to 1e-6); normalised exactly.
     a.values = read_doubles(loc, value, key);
     if (a.values.size() != 4) {
@@ -229,8 +293,23 @@ FieldAssignment parse_assignment(const Locator& loc, const std::string& signal, 
     if (static_cast<int>(a.values.size()) != f->count) {
       loc.fail(value, key,
                "field '" + field + "' has " + std::to_string(f->count) + " elements, got " +
-                   std::to_string(a.values.size()) +
-                   (f->count == 4 ? " (a quaternion also takes {rpy: [roll, pitch, yaw]})" : ""));
+                   std::to_string(a.values.size()));
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+FieldAssignment parse_assignment(const Locator& loc, const std::string& signal, SignalType type,
+                                 const std::string& field_key, const YAML::Node& value,
+                                 const std::string& key) {
+  FieldAssignment a = read_assignment(loc, signal, type, field_key, value, key);
+  // A signal value is data the tasks and the plant read: it must be finite
+  // (the executive stops a run on a non-finite value, docs/timing.md).
+  for (double v : a.values) {
+    if (!std::isfinite(v)) {
+      loc.fail(value, key, "signal values must be finite, got " + format_double(v));
     }
   }
   return a;
@@ -245,7 +324,7 @@ std::vector<FieldAssignment> read_field_map(const Locator& loc, const YAML::Node
   if (!present(map)) return out;
   if (!map.IsMap()) loc.fail(map, key, "expected a map field: value");
   for (const auto& kv : map) {
-    const std::string f = kv.first.as<std::string>();
+    const std::string f = read_key(loc, kv.first, key);
     out.push_back(parse_assignment(loc, signal, type, f, kv.second, join_key(key, f)));
   }
   return out;
@@ -272,7 +351,7 @@ ExpectationConfig read_expectation(const Locator& loc, const YAML::Node& n, cons
     e.timing = read_string(loc, n["timing"], key + ".timing");
     e.stat = "p99";
   }
-  e.name = present(n["name"]) ? read_string(loc, n["name"], key + ".name")
+  e.name = present(n["name"]) ? read_text(loc, n["name"], key + ".name")
                               : (e.metric.empty() ? "timing " + e.timing : e.metric);
   if (present(n["stat"])) {
     e.stat = read_string(loc, n["stat"], key + ".stat");
@@ -418,6 +497,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 
   if (!present(r["name"])) loc.fail(r, "name", "missing (the scenario's name)");
   s.name = read_string(loc, r["name"], "name");
+  // The name becomes the output folder out/<name> and file names: one path
+  // component of safe characters, so it can never point elsewhere.
+  if (!file_name_ok(s.name)) {
+    loc.fail(r["name"], "name",
+             "'" + printable(s.name) + "' is not a valid scenario name: 1 to 64 of the characters "
+             "A-Z a-z 0-9 _ - . (not starting with '.' or '-'), as it names the output folder");
+  }
   if (present(r["description"])) s.description = read_string(loc, r["description"], "description");
   if (!present(r["duration"])) loc.fail(r, "duration", "missing (run length in s)");
   s.duration = positive(loc, r["duration"], "duration");
@@ -475,6 +561,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     }
   }
   const double ticks = s.duration * s.rate_hz;
+  // Tick indices are int64 and times t_k = k / rate are computed in double:
+  // a run has at least one period and at most 2^53 (exact in a double).
+  if (!(ticks >= 1 - 1e-9) || !(ticks <= kMaxTicks)) {
+    loc.fail(r["duration"], "duration",
+             format_double(s.duration) + " s at " + format_double(s.rate_hz) + " Hz is " +
+                 format_double(ticks) + " periods; a run has from 1 to 2^53 periods");
+  }
   if (std::abs(ticks - std::round(ticks)) > 1e-6) {
     loc.fail(r["duration"], "duration",
              format_double(s.duration) + " s is not a whole number of base periods at " +
@@ -490,9 +583,17 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     if (!fs::exists(s.vehicle_file, ec)) {
       loc.fail(r["vehicle"], "vehicle", "vehicle file '" + s.vehicle_file + "' does not exist");
     }
-    s.vehicle = load_yaml_file(s.vehicle_file, "vehicle file");
-    s.vehicle_locator = Locator(s.vehicle_file);
-    if (!s.vehicle.IsMap()) throw ScenarioError(s.vehicle_file + ": a vehicle file is a YAML map");
+    // Every message about the vehicle file also says what chose it.
+    const std::string chosen_by = "vehicle file chosen by " + loc.at(r["vehicle"], "vehicle") + " vehicle";
+    try {
+      s.vehicle = load_yaml_file(s.vehicle_file, "vehicle file");
+    } catch (const ScenarioError& e) {
+      throw ScenarioError(std::string(e.what()) + " (" + chosen_by + ")");
+    }
+    s.vehicle_locator = Locator(s.vehicle_file, chosen_by);
+    if (!s.vehicle.IsMap()) {
+      throw ScenarioError(s.vehicle_file + ": a vehicle file is a YAML map (" + chosen_by + ")");
+    }
   }
 
   s.initial_state.q_WB[0] = 1.0;
@@ -513,7 +614,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     if (!r["signals"].IsMap()) loc.fail(r["signals"], "signals", "expected a map name: {type: ...}");
     for (const auto& kv : r["signals"]) {
       SignalDecl d;
-      d.name = kv.first.as<std::string>();
+      d.name = read_name(loc, kv.first, "signals", read_key(loc, kv.first, "signals"), "signal");
       const std::string key = "signals." + d.name;
       d.where = loc.at(kv.second, key);
       check_keys(loc, kv.second, key, {"type", "init"});
@@ -534,9 +635,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   if (present(r["tasks"])) {
     if (!r["tasks"].IsMap()) loc.fail(r["tasks"], "tasks", "expected a map name: {plugin: ...}");
     for (const auto& kv : r["tasks"]) {
-      const std::string name = kv.first.as<std::string>();
-      if (name == "plant" || name == "t" || name.find('.') != std::string::npos) {
-        loc.fail(kv.first, "tasks." + name, "reserved or invalid task name");
+      const std::string name = read_name(loc, kv.first, "tasks", read_key(loc, kv.first, "tasks"), "task");
+      if (name == "plant" || name == "t") {
+        loc.fail(kv.first, "tasks." + name, "'" + name + "' is reserved (the plant, the time)");
       }
       PluginConfig pc = read_plugin(loc, kv.second, "tasks." + name, name, false);
       if (pc.rate_hz == 0) pc.rate_hz = s.rate_hz;
@@ -622,7 +723,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         const YAML::Node& set = e["set"];
         if (!set.IsMap()) loc.fail(set, key + ".set", "expected a map signal.field: value");
         for (const auto& kv : set) {
-          const std::string full = kv.first.as<std::string>();
+          const std::string full = read_key(loc, kv.first, key + ".set");
           const std::string fkey = key + ".set." + full;
           auto dot = full.find('.');
           if (dot == std::string::npos) loc.fail(kv.first, fkey, "expected signal.field, e.g. reference.p_WB");
@@ -706,7 +807,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         if (!tn.IsMap()) loc.fail(tn, "dds.topics", "expected a map name: {signal: ..., rate: ...}");
         for (const auto& kv : tn) {
           DdsTopicConfig t;
-          t.name = kv.first.as<std::string>();
+          t.name = read_key(loc, kv.first, "dds.topics");
           t.key = "dds.topics." + t.name;
           t.where = loc.at(kv.second, t.key);
           if (t.name.empty() || t.name.find_first_of("/ .") != std::string::npos || t.name == "events") {
@@ -766,14 +867,14 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     if (!d.IsMap()) loc.fail(d, "derived", "expected a map name: expression (or name: {expr: ..., unit: ...})");
     for (const auto& kv : d) {
       DerivedConfig dc;
-      dc.name = kv.first.as<std::string>();
+      dc.name = read_key(loc, kv.first, "derived");
       dc.key = "derived." + dc.name;
       if (!valid_name(dc.name)) loc.fail(kv.first, dc.key, "a derived name is letters, digits and '_'");
       if (kv.second.IsMap()) {
         check_keys(loc, kv.second, dc.key, {"expr", "unit"});
         if (!present(kv.second["expr"])) loc.fail(kv.second, dc.key, "missing 'expr'");
         dc.expr = read_string(loc, kv.second["expr"], dc.key + ".expr");
-        if (present(kv.second["unit"])) dc.unit = read_string(loc, kv.second["unit"], dc.key + ".unit");
+        if (present(kv.second["unit"])) dc.unit = read_text(loc, kv.second["unit"], dc.key + ".unit");
       } else {
         dc.expr = read_string(loc, kv.second, dc.key);
       }
@@ -796,7 +897,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       }
       tc.name = read_string(loc, t["name"], tc.key + ".name");
       if (!valid_name(tc.name)) loc.fail(t["name"], tc.key + ".name", "a table name is letters, digits and '_' (it names the files)");
-      if (present(t["title"])) tc.title = read_string(loc, t["title"], tc.key + ".title");
+      if (present(t["title"])) tc.title = read_text(loc, t["title"], tc.key + ".title");
       if (present(t["format"])) {
         tc.format = read_string(loc, t["format"], tc.key + ".format");
         if (tc.format.size() < 2 || tc.format[0] != '%' || tc.format.find('%', 1) != std::string::npos ||
@@ -809,7 +910,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         if (!t[k].IsSequence()) loc.fail(t[k], tc.key + "." + k, "expected a list of names");
         for (std::size_t j = 0; j < t[k].size(); ++j) {
           (std::string(k) == "rows" ? tc.rows : tc.columns)
-              .push_back(read_string(loc, t[k][j], tc.key + "." + k + "[" + std::to_string(j) + "]"));
+              .push_back(read_text(loc, t[k][j], tc.key + "." + k + "[" + std::to_string(j) + "]"));
         }
       }
       for (const auto& row : tc.rows) {
@@ -838,8 +939,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       if (!present(p["name"])) loc.fail(p, pc.key, "missing 'name'");
       pc.name = read_string(loc, p["name"], pc.key + ".name");
       if (!valid_name(pc.name)) loc.fail(p["name"], pc.key + ".name", "a plot name is letters, digits and '_' (it names the file)");
-      if (present(p["title"])) pc.title = read_string(loc, p["title"], pc.key + ".title");
-      if (present(p["ylabel"])) pc.ylabel = read_string(loc, p["ylabel"], pc.key + ".ylabel");
+      if (present(p["title"])) pc.title = read_text(loc, p["title"], pc.key + ".title");
+      if (present(p["ylabel"])) pc.ylabel = read_text(loc, p["ylabel"], pc.key + ".ylabel");
       if (present(p["window"])) {
         auto w = read_doubles(loc, p["window"], pc.key + ".window");
         if (w.size() != 2 || !(w[0] < w[1]) || w[0] < 0) {
@@ -864,7 +965,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
             loc.fail(sn["style"], skey + ".style", "unknown style '" + se.style + "' (use solid, dotted, dashed or points)");
           }
         }
-        se.label = present(sn["label"]) ? read_string(loc, sn["label"], skey + ".label") : se.column;
+        se.label = present(sn["label"]) ? read_text(loc, sn["label"], skey + ".label") : se.column;
         pc.series.push_back(std::move(se));
       }
       s.plots.push_back(std::move(pc));

@@ -212,6 +212,11 @@ FieldAssignment parse_assignment(const Locator& loc, const std::string& signal,
                                  SignalType type, const std::string& field_key,
                                  const YAML::Node& value, const std::string& key);
 
+/// A name that can be a file or folder name on its own (a scenario's or a
+/// sweep's name becomes out/<name>): 1 to 64 of [A-Za-z0-9_.-], not starting
+/// with '.' or '-' (so no "..", no hidden file, no option).
+bool file_name_ok(const std::string& name);
+
 /// Unit quaternion (w, x, y, z) from ZYX roll, pitch, yaw.
 void quaternion_from_rpy(double roll, double pitch, double yaw, double q[4]);
 

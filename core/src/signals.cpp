@@ -8,8 +8,8 @@
 namespace omniexec {
 namespace {
 
-#define OMNIEXEC_FIELD_INFO(name, n, unit, frame, comps, doc) \
-  FieldInfo{#name, 0, static_cast<std::uint16_t>(n), unit, frame, comps, doc},
+#define OMNIEXEC_FIELD_INFO(name, n, unit, frame, comps, kind, nan, doc) \
+  FieldInfo{#name, 0, static_cast<std::uint16_t>(n), unit, frame, comps, doc, FieldKind::kind, nan},
 
 // Field tables with offsets filled in by accumulating the counts (the struct
 // members are laid out in declaration order, all doubles, no padding).

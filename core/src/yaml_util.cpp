@@ -1,10 +1,58 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 #include "yaml_util.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 namespace omniexec {
+
+YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    throw ScenarioError("cannot open " + what + " '" + path + "': " + std::strerror(errno));
+  }
+  struct stat st {};
+  std::string text;
+  std::string why;
+  if (::fstat(fd, &st) != 0) {
+    why = std::strerror(errno);
+  } else if (!S_ISREG(st.st_mode)) {
+    why = S_ISDIR(st.st_mode) ? "it is a folder" : "it is not a regular file (a FIFO, socket or device)";
+  } else if (static_cast<std::size_t>(st.st_size) > kMaxYamlFileBytes) {
+    why = "it has " + std::to_string(st.st_size) + " bytes, more than the " +
+          std::to_string(kMaxYamlFileBytes) + " bytes a " + what + " may have";
+  } else {
+    text.resize(static_cast<std::size_t>(st.st_size) + 1);
+    std::size_t got = 0;
+    while (got < text.size()) {
+      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        why = std::strerror(errno);
+        break;
+      }
+      if (n == 0) break;
+      got += static_cast<std::size_t>(n);
+    }
+    if (why.empty() && got > kMaxYamlFileBytes) why = "it grew past the size limit while being read";
+    text.resize(got);
+  }
+  ::close(fd);
+  if (!why.empty()) throw ScenarioError("cannot read " + what + " '" + path + "': " + why);
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
 
 std::string Locator::at(const YAML::Node& node, const std::string& key) const {
   // The longest override key that is key itself or a parent of it.
@@ -32,18 +80,28 @@ std::string Locator::at(const YAML::Node& node, const std::string& key) const {
 
 void Locator::fail(const YAML::Node& node, const std::string& key,
                    const std::string& message) const {
-  throw ScenarioError(at(node, key) + ": " + (key.empty() ? "" : key + ": ") + message);
+  throw ScenarioError(at(node, key) + ": " + (key.empty() ? "" : key + ": ") + message +
+                      (context_.empty() ? "" : " (" + context_ + ")"));
 }
 
 std::string join_key(const std::string& parent, const std::string& child) {
   return parent.empty() ? child : parent + "." + child;
 }
 
+std::string read_key(const Locator& loc, const YAML::Node& key, const std::string& parent) {
+  if (!key.IsScalar()) {
+    loc.fail(key, parent,
+             std::string("a key must be a plain name, not a ") +
+                 (key.IsSequence() ? "list" : key.IsMap() ? "map" : "null") + " (complex keys '? ...' are not used)");
+  }
+  return key.Scalar();
+}
+
 void check_keys(const Locator& loc, const YAML::Node& map, const std::string& key,
                 const std::vector<std::string>& allowed) {
   if (!map.IsMap()) loc.fail(map, key, "expected a map");
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = read_key(loc, kv.first, key);
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == k;
     if (!ok) {

@@ -22,7 +22,10 @@ class ScenarioError : public std::runtime_error {
 class Locator {
  public:
   Locator() = default;
-  explicit Locator(std::string file) : file_(std::move(file)) {}
+  /// `context`, when given, ends every message (e.g. "vehicle file chosen
+  /// by scenarios/x.yaml:4:10 vehicle").
+  explicit Locator(std::string file, std::string context = {})
+      : file_(std::move(file)), context_(std::move(context)) {}
   /// "file:line:col" of node (1-based), or "--set key=value" when key (or a
   /// parent key) came from an override.
   std::string at(const YAML::Node& node, const std::string& key) const;
@@ -34,11 +37,26 @@ class Locator {
 
  private:
   std::string file_;
+  std::string context_;
   std::map<std::string, std::string> overrides_;
 };
 
+/// The largest scenario, vehicle or sweep file read (bytes). yaml-cpp takes
+/// about 80 times a file's size in memory; the shipped files are < 16 KiB.
+inline constexpr std::size_t kMaxYamlFileBytes = 1 << 20;
+
+/// Read and parse a YAML file (`what`: "scenario", "vehicle file", ...).
+/// Refuses, with ScenarioError naming the file, anything but a regular file
+/// (a FIFO, a device, a folder: never blocks), a file larger than
+/// kMaxYamlFileBytes, and YAML syntax errors (file:line:column).
+YAML::Node load_yaml_file(const std::string& path, const std::string& what);
+
 /// Child key path: join("tasks", "pid") = "tasks.pid"; join("", "x") = "x".
 std::string join_key(const std::string& parent, const std::string& child);
+
+/// The text of a map key under `parent`. Refuses a key that is not a plain
+/// scalar (a complex key such as `? [a, b]`, or a map as key), naming where.
+std::string read_key(const Locator& loc, const YAML::Node& key, const std::string& parent);
 
 /// Refuse keys of a map that are not in `allowed`, naming the key and the
 /// allowed set.

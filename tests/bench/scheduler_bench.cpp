@@ -44,6 +44,28 @@ void BM_SchedulerTick(benchmark::State& state) {
 }
 BENCHMARK(BM_SchedulerTick)->Arg(0)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
 
+// The whole hover_step stack (CVODE plant, observer, impedance controller,
+// allocator, servo-lag monitor, 14 expressions), no log, with and without
+// the non-finite check of every output (docs/timing.md, "Non-finite
+// values"): the difference of the two is what the check costs per tick.
+void BM_HoverStepTick(benchmark::State& state) {
+  PluginLoader loader;
+  ExecutiveOptions options;
+  options.check_finite = state.range(0) != 0;
+  Executive exec(load_scenario(OMNIEXEC_SOURCE_DIR "/scenarios/hover_step.yaml",
+                               {"duration=100000", "record.enabled=false"}),
+                 loader, options);
+  exec.start("");
+  for (auto _ : state) {
+    if (!exec.tick()) state.SkipWithError("run ended");
+  }
+  state.counters["ns_per_tick"] =
+      benchmark::Counter(static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  exec.finish();
+}
+BENCHMARK(BM_HoverStepTick)->ArgName("check")->Arg(0)->Arg(1)->Arg(0)->Arg(1)->Iterations(200000);
+
 }  // namespace
 }  // namespace omniexec
 

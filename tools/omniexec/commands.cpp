@@ -1,8 +1,13 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 #include "commands.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,6 +38,12 @@ void install_signal_handlers() {
   sa.sa_flags = 0;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file size limit (RLIMIT_FSIZE) must fail the write (EFBIG), which the
+  // recorder reports, instead of killing the process mid-row.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
 std::string pad(std::string s, std::size_t n) {
@@ -42,8 +53,12 @@ std::string pad(std::string s, std::size_t n) {
 
 void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) {
   std::printf("\n%s: %s\n", s.name.c_str(),
-              r.ok ? "OK" : (r.interrupted ? "INTERRUPTED" : (r.error.empty() ? "FAILED" : "ERROR")));
+              r.ok ? "OK"
+              : r.interrupted ? "INTERRUPTED"
+              : (r.error.empty() && r.output_errors.empty()) ? "FAILED"
+                                                             : "ERROR");
   if (!r.error.empty()) std::printf("  error: %s\n", r.error.c_str());
+  for (const auto& e : r.output_errors) std::printf("  not written: %s\n", e.c_str());
   std::printf("  simulated %.3f s in %.3f s wall (%.1fx real time), %lld ticks at %g Hz, seed %llu\n",
               r.sim_time_s, r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0,
               static_cast<long long>(r.ticks), s.rate_hz, static_cast<unsigned long long>(s.seed));
@@ -90,24 +105,31 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
 }  // namespace
 
 bool write_file_atomic(const fs::path& path, const std::string& text, std::string& error) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      error = "cannot write " + tmp.string();
-      return false;
-    }
-    out << text;
-    out.flush();
-    if (!out) {
-      error = "writing " + tmp.string() + " failed";
-      return false;
-    }
+  const std::string tmp = path.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    error = path.string() + ": " + std::strerror(errno);
+    return false;
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);  // atomic: a reader never sees half a summary
-  if (ec) {
-    error = "cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message();
+  std::size_t off = 0;
+  int err = 0;
+  while (off < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : EFBIG;
+      break;
+    }
+    off += static_cast<std::size_t>(n);
+  }
+  // fsync before the rename: after a crash the file is either the old one
+  // or the whole new one.
+  if (err == 0 && ::fsync(fd) != 0 && errno != EINVAL) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());  // no temporary file survives a failure
+    error = path.string() + ": " + std::strerror(err);
     return false;
   }
   return true;
@@ -138,9 +160,12 @@ int run(const RunArgs& args) {
   }
   try {
     exec->start(args.no_log ? std::string() : (out / "log.csv").string());
-  } catch (const std::exception& e) {
+  } catch (const ScenarioError& e) {  // require_realtime refused
     std::fprintf(stderr, "omniexec: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::exception& e) {  // the log could not be created
+    std::fprintf(stderr, "omniexec: %s\n", e.what());
+    return kExitFailed;
   }
   for (const auto& why : exec->swap_refusals()) {
     std::fprintf(stderr, "omniexec: warning: %s\n", why.c_str());
@@ -208,24 +233,27 @@ int run(const RunArgs& args) {
     }
   }
 #endif
+  // The outputs. Any that cannot be written fails the run and is named in
+  // summary.json's `errors` (r.output_errors); summary.json is written after
+  // the tables and plots, so it can list them, and written again when the
+  // report then fails.
   std::string error;
-  if (!write_file_atomic(out / "summary.json", summary_json(scenario, r), error)) {
-    std::fprintf(stderr, "omniexec: %s\n", error.c_str());
-    return kExitFailed;
-  }
-  if (!write_tables(scenario, r, out, error)) {
-    std::fprintf(stderr, "omniexec: %s\n", error.c_str());
-    return kExitFailed;
-  }
-  if (!args.no_log && !args.no_plots && !write_plots(scenario, exec->log_columns(), out, error)) {
-    std::fprintf(stderr, "omniexec: warning: %s\n", error.c_str());
-  }
-  if (!args.no_plots && !write_timing_plot(r, out, error)) {
-    std::fprintf(stderr, "omniexec: warning: %s\n", error.c_str());
-  }
+  auto output = [&](bool written) {
+    if (!written) {
+      r.output_errors.push_back(error);
+      r.ok = false;
+    }
+  };
+  output(write_tables(scenario, r, out, error));
+  if (!args.no_log && !args.no_plots) output(write_plots(scenario, exec->log_columns(), out, error));
+  if (!args.no_plots) output(write_timing_plot(r, out, error));
+  const bool summary_written = write_file_atomic(out / "summary.json", summary_json(scenario, r), error);
+  if (!summary_written) output(false);
   if (!write_html_report(scenario, r, out, !args.no_plots, error)) {  // OUT/report.html (html_report.cpp)
-    std::fprintf(stderr, "omniexec: %s\n", error.c_str());
-    return kExitFailed;
+    output(false);
+    if (summary_written && !write_file_atomic(out / "summary.json", summary_json(scenario, r), error)) {
+      output(false);
+    }
   }
   if (args.quiet) {
     std::printf("%s: %s (%s)\n", scenario.name.c_str(), r.ok ? "OK" : "FAILED",
@@ -234,6 +262,7 @@ int run(const RunArgs& args) {
     print_summary(scenario, r, out);
   }
   if (!r.error.empty()) std::fprintf(stderr, "omniexec: %s\n", r.error.c_str());
+  for (const auto& why : r.output_errors) std::fprintf(stderr, "omniexec: %s\n", why.c_str());
   if (r.param_events_refused > 0) {
     std::fprintf(stderr, "omniexec: warning: %lld timeline param events were refused by their plugin\n",
                  static_cast<long long>(r.param_events_refused));

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "gnuplot.hpp"
 #include "omniexec/testing.hpp"
 #include "omniquad/vehicle.hpp"
 #include "params.hpp"
@@ -57,11 +58,6 @@ std::string num(double v, const char* fmt = "%.6g") {
 }
 
 // Quote a string for a gnuplot single-quoted literal.
-std::string gp(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string json_string(const std::string& s) {
   std::string o = "\"";
@@ -256,25 +252,24 @@ bool write_plot(const SetResult& s, const fs::path& out, std::string& error) {
   if (!write_file_atomic(dat, data.str(), error)) return false;
   std::ostringstream gpl;
   const std::string u = s.unit;
+  // gnuplot runs in OUT/plots: file names relative to it.
+  const std::string png = s.name + "_envelope.png";
   gpl << "set terminal pngcairo size 900,800 noenhanced\n"
-      << "set output " << gp((out / "plots" / (s.name + "_envelope.png")).string()) << "\n"
-      << "set title " << gp(s.name + " envelope (boundary along random directions), coloured by " +
-                            s.eta_name) << "\n"
-      << "set xlabel " << gp(s.quantity + "x [" + u + "]") << "\nset ylabel "
-      << gp(s.quantity + "y [" + u + "]") << "\nset zlabel " << gp(s.quantity + "z [" + u + "]")
-      << " rotate parallel\n"
+      << "set output " << gnuplot_quote(png) << "\n"
+      << "set title " << gnuplot_quote(s.name + " envelope (boundary along random directions), coloured by " +
+                                       s.eta_name) << "\n"
+      << "set xlabel " << gnuplot_quote(s.quantity + "x [" + u + "]") << "\nset ylabel "
+      << gnuplot_quote(s.quantity + "y [" + u + "]") << "\nset zlabel "
+      << gnuplot_quote(s.quantity + "z [" + u + "]") << " rotate parallel\n"
       << "set view 60, 35\nset view equal xy\nset ticslevel 0\nset grid\n"
       << "set palette defined (0 'dark-blue', 0.5 'cyan', 0.75 'yellow', 1 'red')\n"
-      << "set cbrange [0.4:1]\nset cblabel " << gp(s.eta_name) << "\n"
-      << "splot " << gp(dat.string()) << " using 1:2:3:4 with points pt 7 ps 0.6 palette notitle\n";
-  const fs::path script = out / "plots" / (s.name + "_envelope.gp");
-  if (!write_file_atomic(script, gpl.str(), error)) return false;
-  const std::string cmd = "gnuplot " + gp(script.string()) + " 2>" + gp((out / "plots" / "gnuplot.err").string());
-  if (std::system(cmd.c_str()) != 0) {
-    error = "gnuplot failed: see " + (out / "plots" / "gnuplot.err").string();
-    return false;
-  }
-  return true;
+      << "set cbrange [0.4:1]\nset cblabel " << gnuplot_quote(s.eta_name) << "\n"
+      << "splot " << gnuplot_quote("../" + dat.filename().string())
+      << " using 1:2:3:4 with points pt 7 ps 0.6 palette notitle\n";
+  std::error_code ec;
+  fs::create_directories(out / "plots", ec);
+  return run_gnuplot(out / "plots", out / "plots" / (s.name + "_envelope.gp"), gpl.str(), error) &&
+         png_complete(out / "plots" / png, error);
 }
 
 std::string pct(double ours, double paper) { return num(100.0 * (ours - paper) / paper, "%+.0f %%"); }
@@ -415,14 +410,10 @@ int envelope(const EnvelopeArgs& args) {
     return kExitFailed;
   }
   if (!args.no_plots) {
-    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-      std::fprintf(stderr, "omniexec: envelope: warning: gnuplot not found (apt-get install gnuplot-nox): no plots\n");
-    } else {
-      for (const auto& s : sets) {
-        if (!write_plot(s, out, error)) {
-          std::fprintf(stderr, "omniexec: envelope: warning: %s\n", error.c_str());
-          break;
-        }
+    for (const auto& s : sets) {
+      if (!write_plot(s, out, error)) {
+        std::fprintf(stderr, "omniexec: envelope: %s\n", error.c_str());
+        return kExitFailed;
       }
     }
   }

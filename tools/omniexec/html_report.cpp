@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "executive.hpp"
+#include "gnuplot.hpp"
 #include "scenario.hpp"
 
 namespace omniexec::cli {
@@ -35,11 +36,6 @@ std::string html(const std::string& s) {
   return o;
 }
 
-std::string gp(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string num(double v, const char* fmt = "%.6g") {
   if (std::isnan(v)) return "nan";
@@ -53,11 +49,8 @@ std::string us(std::int64_t ns) { return num(static_cast<double>(ns) / 1000.0, "
 }  // namespace
 
 bool write_timing_plot(const RunSummary& r, const fs::path& out, std::string& error) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    error = "gnuplot not found (apt-get install gnuplot-nox): no timing plot";
-    return false;
-  }
-  fs::create_directories(out / "plots");
+  std::error_code ec;
+  fs::create_directories(out / "plots", ec);
   std::ostringstream data, plot;
   int block = 0;
   for (const auto& t : r.timing) {
@@ -74,34 +67,31 @@ bool write_timing_plot(const RunSummary& r, const fs::path& out, std::string& er
     }
     data << "\n\n";
     plot << (block ? ", " : "") << "D index " << block << " using 1:2 with steps lw 1.5 title "
-         << gp(t.name + (t.plugin.empty() ? "" : " (" + t.plugin + ")"));
+         << gnuplot_quote(t.name + (t.plugin.empty() ? "" : " (" + t.plugin + ")"));
     ++block;
   }
   if (block == 0) return true;
   const fs::path dat = out / "plots" / "timing.dat";
   if (!write_file_atomic(dat, data.str(), error)) return false;
+  // gnuplot runs in OUT/plots: file names relative to it.
   std::ostringstream script;
   script << "set terminal pngcairo size 1000,520 noenhanced\n"
-         << "set output " << gp((out / "plots" / "timing.png").string()) << "\n"
+         << "set output 'timing.png'\n"
          << "set title 'compute time per call (histogram, log-binned)'\n"
          << "set logscale x\nset logscale y\nset grid\nset key outside right\n"
          << "set xlabel 'time per call [us]'\nset ylabel 'fraction of calls'\n"
-         << "D = " << gp(dat.string()) << "\nplot " << plot.str() << "\n";
-  const fs::path script_file = out / "plots" / "timing.gp";
-  if (!write_file_atomic(script_file, script.str(), error)) return false;
-  const std::string cmd = "gnuplot " + gp(script_file.string()) + " 2>" +
-                          gp((out / "plots" / "timing.err").string());
-  if (std::system(cmd.c_str()) != 0) {
-    error = "gnuplot failed: see " + (out / "plots" / "timing.err").string();
-    return false;
-  }
-  return true;
+         << "D = 'timing.dat'\nplot " << plot.str() << "\n";
+  return run_gnuplot(out / "plots", out / "plots" / "timing.gp", script.str(), error) &&
+         png_complete(out / "plots" / "timing.png", error);
 }
 
 bool write_html_report(const Scenario& s, const RunSummary& r, const fs::path& out, bool with_plots,
                        std::string& error) {
   std::ostringstream o;
-  const char* status = r.ok ? "OK" : (r.interrupted ? "INTERRUPTED" : (r.error.empty() ? "FAILED" : "ERROR"));
+  const char* status = r.ok ? "OK"
+                       : r.interrupted ? "INTERRUPTED"
+                       : (r.error.empty() && r.output_errors.empty()) ? "FAILED"
+                                                                      : "ERROR";
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>omniexec: "
     << html(s.name) << " " << status << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:2em;max-width:1100px}"
@@ -115,6 +105,7 @@ bool write_html_report(const Scenario& s, const RunSummary& r, const fs::path& o
     << "</span></h1>\n";
   if (!s.description.empty()) o << "<p>" << html(s.description) << "</p>\n";
   if (!r.error.empty()) o << "<p class=\"bad\">error: " << html(r.error) << "</p>\n";
+  for (const auto& e : r.output_errors) o << "<p class=\"bad\">not written: " << html(e) << "</p>\n";
   o << "<table>\n"
     << "<tr><td>simulated</td><td>" << num(r.sim_time_s) << " s</td></tr>\n"
     << "<tr><td>wall time</td><td>" << num(r.wall_time_s, "%.3f") << " s ("

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "executive.hpp"
+#include "gnuplot.hpp"
 
 namespace omniexec::cli {
 namespace fs = std::filesystem;
@@ -40,12 +41,6 @@ std::string format(const std::string& fmt, double v) {
   return buf;
 }
 
-// Quote a string for a gnuplot single-quoted literal.
-std::string gp(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
 
 }  // namespace
 
@@ -88,18 +83,17 @@ bool write_plots(const Scenario& s, const std::vector<std::string>& columns, con
     error = "plots need the log, but " + log.string() + " was not written";
     return false;
   }
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    error = "gnuplot not found (apt-get install gnuplot-nox): no plots";
-    return false;
-  }
-  fs::create_directories(out / "plots");
+  std::error_code ec;
+  fs::create_directories(out / "plots", ec);
+  // gnuplot runs in OUT/plots, so the script names files relative to it and
+  // holds no path; scenario text appears only as quoted strings.
   std::ostringstream script;
   script << "set terminal pngcairo size 1000,520 noenhanced\n"
          << "set datafile separator ','\nset grid\nset key outside right\nset xlabel 't [s]'\n";
   for (const auto& p : s.plots) {
-    script << "set output " << gp((out / "plots" / (p.name + ".png")).string()) << "\n";
-    script << "set title " << gp(p.title.empty() ? p.name : p.title) << "\n";
-    script << "set ylabel " << gp(p.ylabel) << "\n";
+    script << "set output " << gnuplot_quote(p.name + ".png") << "\n";
+    script << "set title " << gnuplot_quote(p.title.empty() ? p.name : p.title) << "\n";
+    script << "set ylabel " << gnuplot_quote(p.ylabel) << "\n";
     if (p.t1 > p.t0) {
       script << "set xrange [" << format_double(p.t0) << ":" << format_double(p.t1) << "]\n";
     } else {
@@ -116,17 +110,14 @@ bool write_plots(const Scenario& s, const std::vector<std::string>& columns, con
                          : se.style == "dotted" ? "lines dt 3 lw 2"
                          : se.style == "dashed" ? "lines dt 2 lw 1.5"
                                                 : "lines lw 1.5";
-      script << (i ? ", " : "") << gp(log.string()) << " using 1:" << col << " every ::1 with " << with
-             << " title " << gp(se.label);
+      script << (i ? ", " : "") << "'../log.csv' using 1:" << col << " every ::1 with " << with
+             << " title " << gnuplot_quote(se.label);
     }
     script << "\n";
   }
-  const fs::path script_file = out / "plots" / "plots.gp";
-  if (!write_file_atomic(script_file, script.str(), error)) return false;
-  const std::string cmd = "gnuplot " + gp(script_file.string()) + " 2>" + gp((out / "plots" / "gnuplot.err").string());
-  if (std::system(cmd.c_str()) != 0) {
-    error = "gnuplot failed: see " + (out / "plots" / "gnuplot.err").string();
-    return false;
+  if (!run_gnuplot(out / "plots", out / "plots" / "plots.gp", script.str(), error)) return false;
+  for (const auto& p : s.plots) {
+    if (!png_complete(out / "plots" / (p.name + ".png"), error)) return false;
   }
   return true;
 }

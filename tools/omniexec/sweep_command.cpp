@@ -38,7 +38,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "yaml_util.hpp"  // format_double
+#include "scenario.hpp"   // file_name_ok
+#include "yaml_util.hpp"  // format_double, load_yaml_file
 
 namespace omniexec::cli {
 namespace fs = std::filesystem;
@@ -215,15 +216,7 @@ int sweep(const SweepArgs& args) {
   std::vector<std::string> metrics;
   int jobs = args.jobs;
   try {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(args.file);
-    } catch (const YAML::BadFile&) {
-      throw SweepError("cannot open sweep file '" + args.file + "'");
-    } catch (const YAML::Exception& e) {
-      throw SweepError(args.file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                       std::to_string(e.mark.column + 1) + ": " + e.msg);
-    }
+    YAML::Node root = load_yaml_file(args.file, "sweep file");  // regular, bounded, file:line:col
     if (!root.IsMap()) throw SweepError(args.file + ":1:1: a sweep file is a YAML map");
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
@@ -234,6 +227,11 @@ int sweep(const SweepArgs& args) {
       }
     }
     name = root["name"] ? root["name"].as<std::string>() : fs::path(args.file).stem().string();
+    if (!file_name_ok(name)) {
+      throw SweepError(where(args.file, root["name"] ? root["name"] : root) + ": '" + name +
+                       "' is not a valid sweep name: 1 to 64 of A-Z a-z 0-9 _ - . (not starting with '.' or "
+                       "'-'), as it names the output folder");
+    }
     const fs::path base = fs::path(args.file).parent_path();
     YAML::Node sc = root["scenarios"] ? root["scenarios"] : root["scenario"];
     if (!sc) throw SweepError(args.file + ": no 'scenarios' (a list of scenario files)");
@@ -266,6 +264,10 @@ int sweep(const SweepArgs& args) {
     for (const auto& v : root["list"]) list.push_back(variation(args.file, v, "list"));
     for (const auto& m : root["metrics"]) metrics.push_back(m.as<std::string>());
     if (jobs <= 0 && root["jobs"]) jobs = root["jobs"].as<int>();
+  } catch (const YAML::Exception& e) {  // a value of the wrong kind (a list for a name, ...)
+    std::fprintf(stderr, "omniexec: sweep: %s:%d:%d: %s\n", args.file.c_str(), e.mark.line + 1, e.mark.column + 1,
+                 e.msg.c_str());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "omniexec: sweep: %s\n", e.what());
     return kExitBadInput;

@@ -33,7 +33,7 @@ namespace omniexec {
 
 /// Bumped whenever a change to this header or to signals.hpp breaks binary
 /// compatibility of plugins. The loader refuses any other value.
-inline constexpr std::uint32_t kAbiVersion = 2;
+inline constexpr std::uint32_t kAbiVersion = 3;
 
 /// Thrown by configure() (and by Params accessors) for bad configuration.
 /// The message should carry the offending values; the executive prefixes

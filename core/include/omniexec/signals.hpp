@@ -27,61 +27,68 @@ inline constexpr int kMaxActuators = 8;
 /// Number of haptic stick axes (two sticks, x and y each).
 inline constexpr int kStickAxes = 4;
 
-// Field list macro arguments: (name, count, unit, frame, components, doc).
+// Field list macro arguments: (name, count, unit, frame, components, kind,
+// nan, doc).
 // count 1 declares a scalar `double name;`, count > 1 an array.
 // components: comma separated component names, or "" for 0..n-1.
+// kind (FieldKind): Value (a measured or commanded quantity), Quaternion (4
+//   elements, unit, w first; starts as the identity), Enum (a code listed in
+//   doc), Count (a whole number >= 0), Flag (0 or 1).
+// nan: "" when a NaN or infinity in this field is a fault (the executive
+//   stops the run on it: docs/timing.md "Non-finite values"), otherwise what
+//   a NaN means ("not measured yet"); infinities are always a fault.
 
 #define OMNIEXEC_STATE_FIELDS(F)                                                          \
-  F(p_WB, 3, "m", "W", "x,y,z", "position of body origin B in world W")                   \
-  F(q_WB, 4, "1", "W", "w,x,y,z", "orientation of B in W, unit quaternion")               \
-  F(v_WB_W, 3, "m/s", "W", "x,y,z", "translational velocity of B in W, expressed in W")   \
-  F(w_WB_B, 3, "rad/s", "B", "x,y,z", "angular velocity of B in W, expressed in B")
+  F(p_WB, 3, "m", "W", "x,y,z", Value, "", "position of body origin B in world W")                  \
+  F(q_WB, 4, "1", "W", "w,x,y,z", Quaternion, "", "orientation of B in W, unit quaternion")         \
+  F(v_WB_W, 3, "m/s", "W", "x,y,z", Value, "", "translational velocity of B in W, expressed in W")  \
+  F(w_WB_B, 3, "rad/s", "B", "x,y,z", Value, "", "angular velocity of B in W, expressed in B")
 
 #define OMNIEXEC_REFERENCE_FIELDS(F)                                                      \
-  F(p_WB, 3, "m", "W", "x,y,z", "reference position of B in W")                           \
-  F(q_WB, 4, "1", "W", "w,x,y,z", "reference orientation of B in W, unit quaternion")     \
-  F(v_WB_W, 3, "m/s", "W", "x,y,z", "reference velocity of B, expressed in W")            \
-  F(w_WB_B, 3, "rad/s", "B", "x,y,z", "reference angular velocity, expressed in ref. B")  \
-  F(a_WB_W, 3, "m/s^2", "W", "x,y,z", "feed-forward acceleration of B, expressed in W")
+  F(p_WB, 3, "m", "W", "x,y,z", Value, "", "reference position of B in W")                          \
+  F(q_WB, 4, "1", "W", "w,x,y,z", Quaternion, "", "reference orientation of B in W, unit quaternion") \
+  F(v_WB_W, 3, "m/s", "W", "x,y,z", Value, "", "reference velocity of B, expressed in W")           \
+  F(w_WB_B, 3, "rad/s", "B", "x,y,z", Value, "", "reference angular velocity, expressed in ref. B") \
+  F(a_WB_W, 3, "m/s^2", "W", "x,y,z", Value, "", "feed-forward acceleration of B, expressed in W")
 
 #define OMNIEXEC_WRENCH_FIELDS(F)                                                         \
-  F(f, 3, "N", "frame", "x,y,z", "force, expressed in `frame`")                           \
-  F(tau, 3, "N m", "frame", "x,y,z", "torque about the body origin, expressed in `frame`")\
-  F(frame, 1, "enum", "-", "", "expressed-in frame: 0 = W (world), 1 = B (body)")
+  F(f, 3, "N", "frame", "x,y,z", Value, "", "force, expressed in `frame`")                          \
+  F(tau, 3, "N m", "frame", "x,y,z", Value, "", "torque about the body origin, expressed in `frame`") \
+  F(frame, 1, "enum", "-", "", Enum, "", "expressed-in frame: 0 = W (world), 1 = B (body)")
 
 #define OMNIEXEC_ACTUATOR_COMMAND_FIELDS(F)                                               \
-  F(omega, kMaxActuators, "rad/s", "M_i", "", "commanded rotor speed, rotor i")           \
-  F(alpha, kMaxActuators, "rad", "M_i", "", "commanded tilt (servo) angle about arm i")   \
-  F(count, 1, "1", "-", "", "number of actuators in use")                                 \
-  F(saturated, 1, "1", "-", "", "1 when this command was clipped to actuator limits")     \
-  F(unreachable_count, 1, "1", "-", "", "commands clipped since start (cumulative)")
+  F(omega, kMaxActuators, "rad/s", "M_i", "", Value, "", "commanded rotor speed, rotor i")          \
+  F(alpha, kMaxActuators, "rad", "M_i", "", Value, "", "commanded tilt (servo) angle about arm i")  \
+  F(count, 1, "1", "-", "", Count, "", "number of actuators in use")                                \
+  F(saturated, 1, "1", "-", "", Flag, "", "1 when this command was clipped to actuator limits")     \
+  F(unreachable_count, 1, "1", "-", "", Count, "", "commands clipped since start (cumulative)")
 
 #define OMNIEXEC_ACTUATOR_STATE_FIELDS(F)                                                 \
-  F(omega, kMaxActuators, "rad/s", "M_i", "", "actual rotor speed, rotor i")              \
-  F(alpha, kMaxActuators, "rad", "M_i", "", "actual tilt (servo) angle about arm i")      \
-  F(count, 1, "1", "-", "", "number of actuators in use")
+  F(omega, kMaxActuators, "rad/s", "M_i", "", Value, "", "actual rotor speed, rotor i")             \
+  F(alpha, kMaxActuators, "rad", "M_i", "", Value, "", "actual tilt (servo) angle about arm i")     \
+  F(count, 1, "1", "-", "", Count, "", "number of actuators in use")
 
 #define OMNIEXEC_STICKS_FIELDS(F)                                                         \
-  F(left, 2, "rad", "L", "x,y", "left stick deflection about its x and y axes")           \
-  F(right, 2, "rad", "R", "x,y", "right stick deflection about its x and y axes")         \
-  F(body, 2, "rad", "C", "roll,pitch", "joystick body roll and pitch")                    \
-  F(rate, 4, "rad/s", "L/R", "lx,ly,rx,ry", "stick angular velocities")                   \
-  F(valid, 1, "1", "-", "", "1 when the sticks are live, 0 in failsafe")
+  F(left, 2, "rad", "L", "x,y", Value, "", "left stick deflection about its x and y axes")          \
+  F(right, 2, "rad", "R", "x,y", Value, "", "right stick deflection about its x and y axes")        \
+  F(body, 2, "rad", "C", "roll,pitch", Value, "", "joystick body roll and pitch")                   \
+  F(rate, 4, "rad/s", "L/R", "lx,ly,rx,ry", Value, "", "stick angular velocities")                  \
+  F(valid, 1, "1", "-", "", Flag, "", "1 when the sticks are live, 0 in failsafe")
 
 #define OMNIEXEC_HAPTIC_FEEDBACK_FIELDS(F)                                                \
-  F(tau, kStickAxes, "N m", "L/R", "lx,ly,rx,ry", "feedback torque on each stick axis")
+  F(tau, kStickAxes, "N m", "L/R", "lx,ly,rx,ry", Value, "", "feedback torque on each stick axis")
 
 #define OMNIEXEC_TIMING_FIELDS(F)                                                         \
-  F(tick_compute, 1, "s", "-", "", "compute time of the last tick")                       \
-  F(wakeup_latency, 1, "s", "-", "", "actual wake-up minus release time, last tick")            \
-  F(deadline_misses, 1, "1", "-", "", "deadline misses since start")
+  F(tick_compute, 1, "s", "-", "", Value, "", "compute time of the last tick")                      \
+  F(wakeup_latency, 1, "s", "-", "", Value, "", "actual wake-up minus release time, last tick")     \
+  F(deadline_misses, 1, "1", "-", "", Count, "", "deadline misses since start")
 
 #define OMNIEXEC_SERVO_LAG_FIELDS(F)                                                      \
-  F(dead_time, kMaxActuators, "s", "-", "", "estimated dead time, servo i")               \
-  F(time_constant, kMaxActuators, "s", "-", "", "estimated first-order time constant")    \
-  F(count, 1, "1", "-", "", "number of servos measured")
+  F(dead_time, kMaxActuators, "s", "-", "", Value, "not measured yet", "estimated dead time, servo i") \
+  F(time_constant, kMaxActuators, "s", "-", "", Value, "not measured yet", "estimated first-order time constant") \
+  F(count, 1, "1", "-", "", Count, "", "number of servos measured")
 
-#define OMNIEXEC_SCALAR_FIELDS(F) F(value, 1, "1", "-", "", "a dimensionless scalar")
+#define OMNIEXEC_SCALAR_FIELDS(F) F(value, 1, "1", "-", "", Value, "", "a dimensionless scalar")
 
 // The list of all signal types: (CppName, yaml_name, FIELDS macro).
 #define OMNIEXEC_SIGNAL_TYPES(X)                                   \
@@ -107,7 +114,7 @@ struct FieldStorage<1> {
 };
 }  // namespace detail
 
-#define OMNIEXEC_DECLARE_FIELD(name, n, unit, frame, comps, doc) \
+#define OMNIEXEC_DECLARE_FIELD(name, n, unit, frame, comps, kind, nan, doc) \
   typename ::omniexec::detail::FieldStorage<(n)>::type name{};
 #define OMNIEXEC_DECLARE_SIGNAL(Cpp, yaml, FIELDS) \
   struct Cpp {                                     \
@@ -137,6 +144,9 @@ struct SignalTraits;  // maps a signal struct to its SignalType
 OMNIEXEC_SIGNAL_TYPES(OMNIEXEC_TRAITS_ENTRY)
 #undef OMNIEXEC_TRAITS_ENTRY
 
+/// What a field holds (see the field list macro arguments above).
+enum class FieldKind : std::uint8_t { Value, Quaternion, Enum, Count, Flag };
+
 /// One field of a signal type, as the run-time table describes it.
 struct FieldInfo {
   const char* name;        ///< C++ member name, e.g. "p_WB"
@@ -146,6 +156,8 @@ struct FieldInfo {
   const char* frame;       ///< expressed-in frame letter, "-" when none
   const char* components;  ///< comma separated component names or ""
   const char* doc;         ///< one-line description
+  FieldKind kind;          ///< what the field holds
+  const char* nan;         ///< what a NaN means, "" when a NaN is a fault
 };
 
 /// The run-time description of a signal type.
@@ -175,13 +187,16 @@ constexpr std::uint32_t fnv1a(std::uint32_t h, const char* s) {
 }  // namespace detail
 
 /// A value identifying the layout of all signal types (every type's name,
-/// and every field's name and element count, in order); part of the plugin
-/// ABI check, so a plugin built against other signal definitions is refused.
+/// and every field's name, element count, kind and whether it may be NaN, in
+/// order); part of the plugin ABI check, so a plugin built against other
+/// signal definitions is refused.
 constexpr std::uint32_t signal_layout_hash() {
   std::uint32_t h = 2166136261u;
-#define OMNIEXEC_HASH_FIELD(name, n, unit, frame, comps, doc) \
-  h = detail::fnv1a(h, #name);                                \
-  h = (h ^ static_cast<std::uint32_t>(n)) * 16777619u;
+#define OMNIEXEC_HASH_FIELD(name, n, unit, frame, comps, kind, nan, doc)       \
+  h = detail::fnv1a(h, #name);                                                \
+  h = (h ^ static_cast<std::uint32_t>(n)) * 16777619u;                        \
+  h = (h ^ static_cast<std::uint32_t>(FieldKind::kind)) * 16777619u;          \
+  h = (h ^ static_cast<std::uint32_t>(sizeof(nan) > 1 ? 1u : 0u)) * 16777619u;
 #define OMNIEXEC_HASH_ENTRY(Cpp, yaml, FIELDS) \
   h = detail::fnv1a(h, #Cpp);                  \
   FIELDS(OMNIEXEC_HASH_FIELD)
