@@ -98,6 +98,14 @@ omniexec_core_test(faults_test SOURCES faults_test.cpp LABELS "cli;faults")
 add_dependencies(faults_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
   omniexec_plugin_omni_static omniexec_plugin_finger omniexec_plugin_rc_admittance omniexec_plugin_pid
   omniexec_plugin_msd omniexec_plugin_servo_lag)
+# The shipped scenarios' outputs against tests/golden/shipped.sha256 (tools/golden).
+omniexec_core_test(golden_test SOURCES golden_test.cpp LABELS "scenario;golden")
+add_dependencies(golden_test omniexec_plugin_cvode omniexec_plugin_momentum omniexec_plugin_impedance
+  omniexec_plugin_omni_static omniexec_plugin_finger omniexec_plugin_rc_admittance omniexec_plugin_pid
+  omniexec_plugin_msd omniexec_plugin_servo_lag)
+if(TARGET omniexec_plugin_simbody)
+  add_dependencies(golden_test omniexec_plugin_simbody)
+endif()
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)
 add_dependencies(envelope_test omniexec_plugin_omni_static)
