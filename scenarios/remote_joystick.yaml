@@ -6,6 +6,11 @@
 # omniexec/joystick/feedback. Impedance control, omni_static allocation,
 # momentum observer. docs/dds.md walks through it.
 #
+# Pairing: the joystick and this executive share a vehicle id (vehicle_id
+# below, omniexec-joystick --vehicle-id; default none). Of two executives on
+# one id the one started first flies; the other holds (failsafe reason 32)
+# and takes over when the first is gone (docs/dds.md).
+#
 # Failsafe: before the first sample, and whenever no valid sample arrived
 # for failsafe_timeout (or the DDS deadline is missed, or the joystick's
 # liveliness is lost, or the joystick itself says valid = 0), dds_joystick
@@ -59,6 +64,8 @@ tasks:
       deadline: 0.1         # s: requested DDS deadline (omniexec-joystick offers 0.05 by default)
       liveliness: automatic
       lease: 0.2            # s: requested liveliness lease (omniexec-joystick offers 0.1 by default)
+      vehicle_id: ""        # the joystick's --vehicle-id: "" = topics omniexec/joystick/...; e.g. uav1 =
+                            # omniexec/uav1/joystick/... (the bridge's topics follow: omniexec/uav1/state, ...)
 
 dds:
   domain: 0
@@ -73,7 +80,8 @@ record:
   rate: 100                 # Hz
   signals: [state, reference, sticks, haptic_feedback, failsafe, link_lost, failsafe_reason, sample_age,
             sample_latency, samples_ok, samples_non_finite, samples_out_of_range, samples_out_of_order,
-            samples_stale, deadline_missed, liveliness_lost, writers, failsafe_entries, resumes, feedback_sent]
+            samples_stale, deadline_missed, liveliness_lost, writers, failsafe_entries, resumes, feedback_sent,
+            other_executives, samples_unpaired]
 
 metrics:
   - {name: link_lost_fraction, metric: link_lost.value, stat: mean}
@@ -88,6 +96,8 @@ metrics:
   - {name: deadline_missed, metric: deadline_missed.value, stat: final}
   - {name: liveliness_lost, metric: liveliness_lost.value, stat: final}
   - {name: feedback_sent, metric: feedback_sent.value, stat: final}
+  - {name: other_executives, metric: other_executives.value, stat: max}   # another executive on this vehicle id
+  - {name: samples_unpaired, metric: samples_unpaired.value, stat: final}  # not taken: not this executive's joystick
   - {name: max_sample_age_live, metric: "sample_age.value * (1 - link_lost.value)", stat: max}
   - {name: max_sample_latency, metric: sample_latency.value, stat: max}
   - {name: max_x, metric: state.p_WB.x, stat: max}

@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -35,7 +36,9 @@
 
 #include "dds_bridge.hpp"
 #include "support/dds_event_reader.hpp"
+#include "support/dds_sockets.hpp"
 #include "executive.hpp"
+#include "omniexec/dds_pairing.hpp"
 #include "omniexec_signals.h"
 #include "support.hpp"
 #include "support/alloc_counter.hpp"
@@ -57,6 +60,8 @@ const std::string kPush =
 constexpr int kPoisonEach = 5;             // NaN samples, and as many beyond the stick limit
 constexpr double kPoison = 0.123456789;     // right.y of the NaN samples
 constexpr double kPoisonOutOfRange = 1.6;   // rad, right.y beyond the 1.534 rad stick limit
+constexpr int kForeign = 5;                 // good samples from a second joystick while the paired one flies
+constexpr double kForeignMark = 0.0123;     // their right.y
 
 std::string bin(const std::string& name) { return std::string(OMNIEXEC_BINARY_DIR) + "/bin/" + name; }
 
@@ -246,14 +251,9 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
       << "reason bits " << fs.status;
   std::this_thread::sleep_for(std::chrono::seconds(1));
 
-  // 3. A new joystick process (a new writer, seq from 1 again): resume.
-  js.emplace(joystick_args(dom), (dir / "js2").string());
-  ASSERT_TRUE(events.wait_count(before + 2, 30)) << "no resume after the restart\n" << exec.output() << js->output();
-  const auto back_ev = events.joystick()[before + 1];
-  EXPECT_EQ(back_ev.kind, omniexec_dds_kEventJoystickResume);
-
-  // 4. Malformed samples from another writer straight on the C API, while
-  // the joystick flies: rejected and counted, they never reach the sticks.
+  // 3. Malformed samples from another writer straight on the C API, while no
+  // joystick is paired (the killed one has been silent for longer than the
+  // failsafe timeout): rejected and counted, they never reach the sticks.
   {
     const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
     const dds_entity_t tp =
@@ -289,7 +289,46 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
     dds_delete(pp);
   }
 
-  // 5. The run ends by its duration; then SIGTERM ends the joystick cleanly.
+  // 4. A new joystick process (a new writer, seq from 1 again): resume.
+  js.emplace(joystick_args(dom), (dir / "js2").string());
+  ASSERT_TRUE(events.wait_count(before + 2, 30)) << "no resume after the restart\n" << exec.output() << js->output();
+  const auto back_ev = events.joystick()[before + 1];
+  EXPECT_EQ(back_ev.kind, omniexec_dds_kEventJoystickResume);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+
+  // 5. Good samples from a second joystick (a C-API writer) while the new
+  // one flies: the executive is paired with the new one and does not take
+  // them (samples_unpaired, exactly); their mark never shows in the log.
+  {
+    const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+    const dds_entity_t tp =
+        dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_deadline(q, DDS_MSECS(500));
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(500));
+    const dds_entity_t wr = dds_create_writer(pp, tp, q, nullptr);
+    dds_delete_qos(q);
+    ASSERT_GT(wr, 0);
+    const auto end = Clock::now() + std::chrono::seconds(10);
+    dds_publication_matched_status_t m{};
+    while (Clock::now() < end && (dds_get_publication_matched_status(wr, &m) != DDS_RETCODE_OK || m.current_count == 0))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_GT(m.current_count, 0u);
+    for (int i = 0; i < kForeign; ++i) {
+      omniexec_dds_Sticks x{};
+      x.valid = 1.0;
+      x.seq = static_cast<unsigned long long>(i) + 1;
+      x.right[1] = kForeignMark;
+      ASSERT_EQ(dds_write(wr, &x), DDS_RETCODE_OK);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_EQ(dds_wait_for_acks(wr, DDS_SECS(5)), DDS_RETCODE_OK);
+    dds_delete(pp);
+  }
+
+  // 6. The run ends by its duration; then SIGTERM ends the joystick cleanly.
   ASSERT_TRUE(exec.wait(90)) << "the executive did not finish";
   EXPECT_EQ(exec.exit_code(), 0) << exec.output();
   js->signal(SIGTERM);
@@ -318,6 +357,13 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
   EXPECT_GE(failsafes, 1u);
   EXPECT_EQ(summary_metric(summary, "samples_non_finite"), static_cast<double>(kPoisonEach));
   EXPECT_EQ(summary_metric(summary, "samples_out_of_range"), static_cast<double>(kPoisonEach));
+  EXPECT_EQ(summary_metric(summary, "samples_unpaired"), static_cast<double>(kForeign)) << exec.output();
+  EXPECT_EQ(summary_metric(summary, "other_executives"), 0.0);
+  EXPECT_NE(exec.output().find("a second joystick writes the sticks (a writer without an omniexec identity); its "
+                               "samples are not taken (samples_unpaired) while the paired joystick "
+                               "(omniexec-joystick pid " + std::to_string(js->pid)),
+            std::string::npos)
+      << exec.output();
   EXPECT_GT(summary_metric(summary, "samples_ok").value_or(0), 500.0);
 
   const Log log(test::read_file(std::filesystem::path(out) / "log.csv"));
@@ -326,6 +372,7 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
   for (double v : log["sticks.right.y"]) {
     ASSERT_NE(v, kPoison);
     ASSERT_NE(v, kPoisonOutOfRange);
+    ASSERT_NE(v, kForeignMark);
   }
   const auto& lost = log["link_lost.value"];
   const auto& reason = log["failsafe_reason.value"];
@@ -379,8 +426,19 @@ TEST(RemoteJoystick, ToolHelpAndBadInput) {
     ASSERT_TRUE(c.wait(30));
     EXPECT_EQ(c.exit_code(), 0);
     for (const char* opt : {"--source", "--device", "--params", "--params-file", "--rate", "--domain", "--config",
-                            "--deadline", "--liveliness", "--lease", "--feedback-timeout", "--torque-limit"})
+                            "--deadline", "--liveliness", "--lease", "--feedback-timeout", "--torque-limit",
+                            "--vehicle-id"})
       EXPECT_NE(c.output().find(opt), std::string::npos) << opt;
+    // What it binds, as docs/dds.md says (tests/dds_test.cpp checks the sockets).
+    EXPECT_NE(c.output().find("binds its two receive ports"), std::string::npos) << c.output();
+    EXPECT_NE(c.output().find("0.0.0.0"), std::string::npos) << c.output();
+  }
+  {
+    Child c({bin("omniexec-joystick"), "--vehicle-id", "a/b", "--duration", "0.1"}, (dir / "vid").string());
+    ASSERT_TRUE(c.wait(30));
+    EXPECT_EQ(c.exit_code(), 2);
+    EXPECT_NE(c.output().find("--vehicle-id"), std::string::npos) << c.output();
+    EXPECT_NE(c.output().find("not a vehicle id"), std::string::npos) << c.output();
   }
   {
     Child c({bin("omniexec-joystick"), "--params", "{bogus: 1}", "--duration", "0.1"}, (dir / "bogus").string());
@@ -543,6 +601,240 @@ TEST(RemoteJoystick, PacedTickWithTheDdsJoystickDoesNotAllocate) {
   ASSERT_GT(log.rows, 100u);
   EXPECT_GE(log["resumes.value"].back(), 2.0);
   EXPECT_GE(log["failsafe_entries.value"].back(), 1.0);
+}
+
+// --- one joystick, one executive: the vehicle id (docs/dds.md) ---
+
+// Lines of `text` containing `what`, in order.
+std::vector<std::string> lines_with(const std::string& text, const std::string& what) {
+  std::vector<std::string> out;
+  for (const auto& l : test::lines(text))
+    if (l.find(what) != std::string::npos) out.push_back(l);
+  return out;
+}
+std::size_t index_of(const std::string& text, const std::string& what) {
+  const auto at = text.find(what);
+  return at == std::string::npos ? std::numeric_limits<std::size_t>::max() : at;
+}
+
+// Two executives on one vehicle id and one joystick: the executive that
+// started first flies; the second holds in failsafe (reason 32), takes no
+// sample and writes no feedback, and both say so on stderr, the joystick
+// too (it takes the torques of the first only). When the first ends, the
+// second takes the joystick and flies.
+TEST(RemoteJoystick, TwoExecutivesOnOneVehicleIdTheFirstFliesTheSecondHoldsThenTakesOver) {
+  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  const int dom = 66;
+  const auto dir = test::temp_dir("remote_joystick_two_exec");
+  const std::string out_a = (dir / "a").string(), out_b = (dir / "b").string();
+  const std::vector<std::string> vid = {"--set", "tasks.joystick.params.vehicle_id=uav7"};
+  Child a(executive_args(out_a, dom, 10.0, vid), (dir / "a").string());
+  Child js(joystick_args(dom, {"--vehicle-id", "uav7"}), (dir / "js").string());
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  Child b(executive_args(out_b, dom, 14.0, vid), (dir / "b").string());
+  ASSERT_TRUE(a.wait(90)) << "the first executive did not finish";
+  ASSERT_TRUE(b.wait(90)) << "the second executive did not finish";
+  js.signal(SIGTERM);
+  ASSERT_TRUE(js.wait(10));
+  EXPECT_EQ(a.exit_code(), 0) << a.output();
+  EXPECT_EQ(b.exit_code(), 0) << b.output();
+  EXPECT_EQ(js.exit_code(), 0) << js.output();
+  const std::string ea = test::read_file(a.err), eb = test::read_file(b.err), ej = test::read_file(js.err);
+  const std::string pa = std::to_string(a.pid), pb = std::to_string(b.pid);
+  // What each says.
+  EXPECT_NE(ea.find("dds_joystick: vehicle id 'uav7' (omniexec/uav7/joystick/sticks): a second executive reads this "
+                    "joystick: omniexec pid " + pb + " on host "),
+            std::string::npos)
+      << ea;
+  EXPECT_NE(ea.find("it holds in failsafe, this executive keeps the joystick"), std::string::npos) << ea;
+  const std::size_t held = index_of(eb, "another executive already reads this joystick: omniexec pid " + pa + " on host ");
+  const std::size_t takes = index_of(eb, "the other executive (omniexec pid " + pa + " on host ");
+  const std::size_t resumed = index_of(eb, "dds_joystick: resumed at");
+  EXPECT_LT(held, takes) << eb;
+  EXPECT_NE(eb.find("is gone; this executive takes the joystick"), std::string::npos) << eb;
+  EXPECT_LT(takes, resumed) << "the second executive flew before the first was gone\n" << eb;
+  EXPECT_NE(ej.find("omniexec-joystick: vehicle id 'uav7': 2 executives read these sticks: pid " + pa + " on host "),
+            std::string::npos)
+      << ej;
+  EXPECT_NE(ej.find("(flies it: it started first), pid " + pb + " on host "), std::string::npos) << ej;
+  EXPECT_NE(ej.find("the executive that flew it (pid " + pa + " on host "), std::string::npos) << ej;
+  EXPECT_NE(ej.find("is gone; now flying pid " + pb + " on host "), std::string::npos) << ej;
+  // The holding executive wrote no torque: nothing from it was refused.
+  EXPECT_NE(js.output().find(" 0 from an executive that does not fly it"), std::string::npos) << js.output();
+  EXPECT_NE(js.output().find("at most 2 executives on it at once"), std::string::npos) << js.output();
+  // The summaries count it.
+  const std::string sa = test::read_file(std::filesystem::path(out_a) / "summary.json");
+  const std::string sb = test::read_file(std::filesystem::path(out_b) / "summary.json");
+  EXPECT_EQ(summary_metric(sa, "other_executives"), 1.0) << sa;
+  EXPECT_EQ(summary_metric(sb, "other_executives"), 1.0) << sb;
+  EXPECT_GE(summary_metric(sa, "resumes").value_or(0), 1.0) << sa;
+  EXPECT_GE(summary_metric(sb, "resumes").value_or(0), 1.0) << sb;
+  EXPECT_GT(summary_metric(sb, "samples_unpaired").value_or(0), 10.0) << sb;
+  // The logs: the second never live while the first was there, and held
+  // with reason 32 then; the first flew on beside it; both moved forward.
+  const Log la(test::read_file(std::filesystem::path(out_a) / "log.csv"));
+  const Log lb(test::read_file(std::filesystem::path(out_b) / "log.csv"));
+  ASSERT_GT(la.rows, 500u);
+  ASSERT_GT(lb.rows, 500u);
+  expect_failsafe_invariants(la);
+  expect_failsafe_invariants(lb);
+  std::size_t held_rows = 0, live_rows = 0, a_live_beside = 0;
+  for (std::size_t i = 0; i < lb.rows; ++i) {
+    if (lb["other_executives.value"][i] > 0) {
+      ++held_rows;
+      ASSERT_EQ(lb["link_lost.value"][i], 1.0) << "row " << i << ": the second flew beside the first";
+      ASSERT_NE(static_cast<int>(lb["failsafe_reason.value"][i]) & omniexec_dds_kFailsafeNotOwner, 0) << "row " << i;
+    } else if (lb["link_lost.value"][i] == 0.0) {
+      ++live_rows;
+    }
+  }
+  for (std::size_t i = 0; i < la.rows; ++i)
+    a_live_beside += la["other_executives.value"][i] > 0 && la["link_lost.value"][i] == 0.0 ? 1 : 0;
+  EXPECT_GT(held_rows, 300u);
+  EXPECT_GT(live_rows, 100u);
+  EXPECT_GT(a_live_beside, 300u);
+  EXPECT_GT(la["state.p_WB.x"].back() - la["state.p_WB.x"].front(), 0.3);
+  EXPECT_GT(lb["state.p_WB.x"].back() - lb["state.p_WB.x"].front(), 0.3);
+}
+
+// Two vehicles on one domain, each an executive and a joystick with their
+// own vehicle id: each flies from its own joystick only (one forward, one
+// backward), nobody sees a second executive or a second joystick.
+TEST(RemoteJoystick, TwoVehicleIdsOnOneDomainDoNotInterfere) {
+  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  const int dom = 67;
+  const auto dir = test::temp_dir("remote_joystick_two_ids");
+  const std::string out1 = (dir / "e1").string(), out2 = (dir / "e2").string();
+  const std::string back =
+      "{profile_ry: step, amplitude: [0, 0, 0, -0.1, 0, 0], start: [0, 0, 0, 0.5, 0, 0], duration: [0, 0, 0, 0, 0, 0]}";
+  Child e1(executive_args(out1, dom, 8.0, {"--set", "tasks.joystick.params.vehicle_id=uav1"}), (dir / "e1").string());
+  Child e2(executive_args(out2, dom, 8.0, {"--set", "tasks.joystick.params.vehicle_id=uav2"}), (dir / "e2").string());
+  Child j1(joystick_args(dom, {"--vehicle-id", "uav1"}), (dir / "j1").string());
+  std::vector<std::string> j2args = {bin("omniexec-joystick"), "--domain", std::to_string(dom), "--params", back,
+                                     "--deadline", "0.1", "--lease", "0.25", "--wait-for-reader", "30",
+                                     "--vehicle-id", "uav2"};
+  Child j2(j2args, (dir / "j2").string());
+  ASSERT_TRUE(e1.wait(90));
+  ASSERT_TRUE(e2.wait(90));
+  j1.signal(SIGTERM);
+  j2.signal(SIGTERM);
+  ASSERT_TRUE(j1.wait(10));
+  ASSERT_TRUE(j2.wait(10));
+  for (const Child* c : {&e1, &e2, &j1, &j2}) {
+    EXPECT_EQ(c->exit_code(), 0) << c->output();
+    for (const char* w : {"second executive", "another executive", "executives read these sticks", "another joystick",
+                          "second joystick"})
+      EXPECT_EQ(c->output().find(w), std::string::npos) << w << "\n" << c->output();
+  }
+  for (const Child* c : {&j1, &j2}) {
+    EXPECT_NE(c->output().find(" 0 from an executive that does not fly it"), std::string::npos) << c->output();
+    EXPECT_NE(c->output().find("at most 1 executives on it at once"), std::string::npos) << c->output();
+  }
+  for (const auto& [out, sign] : {std::pair{out1, 1.0}, std::pair{out2, -1.0}}) {
+    const std::string sum = test::read_file(std::filesystem::path(out) / "summary.json");
+    EXPECT_EQ(summary_metric(sum, "other_executives"), 0.0) << sum;
+    EXPECT_EQ(summary_metric(sum, "samples_unpaired"), 0.0) << sum;
+    EXPECT_GE(summary_metric(sum, "resumes").value_or(0), 1.0) << sum;
+    const Log log(test::read_file(std::filesystem::path(out) / "log.csv"));
+    ASSERT_GT(log.rows, 300u);
+    expect_failsafe_invariants(log);
+    const auto& x = log["state.p_WB.x"];
+    EXPECT_GT(sign * (x.back() - x.front()), 0.3) << out << ": x from " << x.front() << " to " << x.back();
+  }
+}
+
+// omniexec-joystick between two executives of one vehicle id (stand-ins on
+// the C API with executives' identities, one started before the other),
+// with the real-device path behind it: only the first one's torque reaches
+// the device; when the first goes, the second's does. With the shipped
+// loopback.xml its sockets are what docs/dds.md says.
+TEST(RemoteJoystick, ToolAppliesTheTorquesOfTheExecutiveThatFliesOnly) {
+  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  int master = -1, slave = -1;
+  ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
+  const std::string tty = ::ptsname(master);
+  ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+  const int dom = 68;
+  struct FakeExecutive {
+    dds_entity_t pp = 0, reader = 0, writer = 0;
+    FakeExecutive(int domain, std::int64_t since_ns, long pid) {
+      pp = dds_create_participant(domain, nullptr, nullptr);
+      dds_pairing::Peer p = dds_pairing::self(dds_pairing::kRoleExecutive, "", since_ns);
+      p.pid = pid;
+      const dds_entity_t st =
+          dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+      dds_qos_t* rq = dds_create_qos();
+      dds_qset_reliability(rq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_pairing::set_identity(rq, p);
+      reader = dds_create_reader(pp, st, rq, nullptr);
+      dds_delete_qos(rq);
+      const dds_entity_t ft =
+          dds_create_topic(pp, &omniexec_dds_HapticFeedback_desc, "omniexec/joystick/feedback", nullptr, nullptr);
+      dds_qos_t* wq = dds_create_qos();
+      dds_qset_reliability(wq, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_pairing::set_identity(wq, p);
+      writer = dds_create_writer(pp, ft, wq, nullptr);
+      dds_delete_qos(wq);
+    }
+    void close() {
+      if (pp > 0) dds_delete(pp);
+      pp = 0;
+    }
+    ~FakeExecutive() { close(); }
+  };
+  const std::int64_t now = dds_pairing::realtime_now_ns();
+  FakeExecutive first(dom, now - 5'000'000'000LL, 11111), second(dom, now, 22222);
+  ASSERT_GT(first.writer, 0);
+  ASSERT_GT(second.writer, 0);
+  const auto dir = test::temp_dir("remote_joystick_owner_torque");
+  Child js({bin("omniexec-joystick"), "--device", tty, "--domain", std::to_string(dom), "--duration", "40"},
+           (dir / "js").string());
+  test::expect_loopback_binding(js.pid, dom, "omniexec-joystick");
+  const std::string frame = "ia1000b1100c1000d900p1200r1000o\r\n";
+  omniexec_dds_HapticFeedback plus{}, minus{};
+  plus.tau[0] = 0.0441;    // M2 -> b1100
+  minus.tau[0] = -0.0441;  // M2 -> b900
+  std::string from_device;
+  auto pump = [&](double seconds, const std::function<bool()>& done) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end && !done()) {
+      [[maybe_unused]] const ssize_t w = ::write(master, frame.data(), frame.size());
+      if (first.pp > 0) {
+        plus.seq += 1;
+        dds_write(first.writer, &plus);
+      }
+      minus.seq += 1;
+      dds_write(second.writer, &minus);
+      char buf[256];
+      for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;) from_device.append(buf, static_cast<std::size_t>(n));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  const std::string b1100 = "ia1000b1100c1000d1000o", b900 = "ia1000b900c1000d1000o";
+  // The first flies: its torque reaches the device, the second's never.
+  pump(20, [&] { return from_device.find(b1100) != std::string::npos; });
+  ASSERT_NE(from_device.find(b1100), std::string::npos) << js.output();
+  pump(1.0, [] { return false; });
+  EXPECT_EQ(from_device.find(b900), std::string::npos) << "the holding executive's torque reached the device";
+  EXPECT_NE(js.output().find("2 executives read these sticks: pid 11111 on host "), std::string::npos) << js.output();
+  EXPECT_NE(js.output().find("pid 22222 on host "), std::string::npos) << js.output();
+  // The first goes: now the second's torque.
+  first.close();
+  const std::size_t mark = from_device.size();
+  pump(20, [&] { return from_device.find(b900, mark) != std::string::npos; });
+  EXPECT_NE(from_device.find(b900, mark), std::string::npos) << js.output();
+  EXPECT_NE(js.output().find("the executive that flew it (pid 11111 on host "), std::string::npos) << js.output();
+  EXPECT_NE(js.output().find("is gone; now flying pid 22222 on host "), std::string::npos) << js.output();
+  js.signal(SIGINT);
+  ASSERT_TRUE(js.wait(10));
+  EXPECT_EQ(js.exit_code(), 0) << js.output();
+  const auto counts = lines_with(js.output(), "from an executive that does not fly it");
+  ASSERT_EQ(counts.size(), 1u) << js.output();
+  const auto at = counts[0].find("(non-finite or out of order), ");
+  ASSERT_NE(at, std::string::npos) << counts[0];
+  EXPECT_GT(std::stol(counts[0].substr(at + 30)), 10L) << counts[0];
+  ::close(slave);
+  ::close(master);
 }
 
 // --- two hosts: network namespaces ---

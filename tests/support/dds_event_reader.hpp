@@ -16,10 +16,10 @@ struct DdsEventReader {
   dds_entity_t pp = 0;
   dds_entity_t reader = 0;
 
-  explicit DdsEventReader(int domain) {
+  /// `topic`: omniexec/events, or omniexec/<vehicle id>/events.
+  explicit DdsEventReader(int domain, const char* topic = "omniexec/events") {
     pp = dds_create_participant(domain, nullptr, nullptr);
-    const dds_entity_t t =
-        dds_create_topic(pp, &omniexec_dds_RunEvent_desc, "omniexec/events", nullptr, nullptr);
+    const dds_entity_t t = dds_create_topic(pp, &omniexec_dds_RunEvent_desc, topic, nullptr, nullptr);
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);

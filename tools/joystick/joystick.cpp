@@ -37,8 +37,10 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dds_bridge.hpp"  // dds_default_config_path()
+#include "omniexec/dds_pairing.hpp"
 #include "omniexec/testing.hpp"
 #include "omniexec_signals.h"
 
@@ -65,8 +67,9 @@ struct Options {
   double duration = 0.0;
   int domain = 0;
   std::string config;
-  std::string sticks_topic = "omniexec/joystick/sticks";
-  std::string feedback_topic = "omniexec/joystick/feedback";
+  std::string vehicle_id;       // "": omniexec/joystick/...
+  std::string sticks_topic;     // "": omniexec/[<vehicle_id>/]joystick/sticks
+  std::string feedback_topic;   // "": omniexec/[<vehicle_id>/]joystick/feedback
   double deadline = 0.05;
   std::string liveliness = "automatic";
   double lease = 0.1;
@@ -81,6 +84,126 @@ int fail(const std::string& msg) {
   return 2;
 }
 
+namespace pairing = omniexec::dds_pairing;
+
+// Which executive this joystick flies (omniexec/dds_pairing.hpp): of the
+// executives whose dds_joystick task reads these sticks (the sticks writer's
+// matched readers with an omniexec identity), the one that started first;
+// its feedback writer (same participant) is the only one whose torques are
+// taken. Readers without an identity (omniexec-monitor, a user's program)
+// are not executives. With no identified executive, feedback from any
+// writer is taken (a plain C-API program may play the executive). Also
+// watches for a second joystick on the same sticks topic. Everything here
+// runs in the joystick's loop, only when a matched status changed.
+class Pairing {
+ public:
+  Pairing(dds_entity_t sticks_writer, dds_entity_t feedback_reader, dds_entity_t other_joysticks,
+          std::string vehicle_id, const pairing::Peer& self)
+      : writer_(sticks_writer), reader_(feedback_reader), others_(other_joysticks), vehicle_(std::move(vehicle_id)),
+        self_(self) {}
+
+  /// Re-reads discovery when a matched status changed; prints what changed.
+  void update() {
+    dds_publication_matched_status_t pm{};
+    dds_subscription_matched_status_t fm{}, om{};
+    const bool a = dds_get_publication_matched_status(writer_, &pm) == DDS_RETCODE_OK &&
+                   (pm.total_count_change > 0 || pm.current_count_change != 0);
+    const bool b = dds_get_subscription_matched_status(reader_, &fm) == DDS_RETCODE_OK &&
+                   (fm.total_count_change > 0 || fm.current_count_change != 0);
+    const bool c = dds_get_subscription_matched_status(others_, &om) == DDS_RETCODE_OK &&
+                   (om.total_count_change > 0 || om.current_count_change != 0);
+    if (a || b) update_executives();
+    if (c) update_joysticks();
+  }
+
+  /// Feedback from writer `h` may be taken.
+  bool from_owner(dds_instance_handle_t h) const { return !have_owner_ || (owner_fb_ != 0 && h == owner_fb_); }
+  std::size_t max_executives() const { return max_executives_; }
+
+ private:
+  std::string who() const { return "omniexec-joystick: " + pairing::vehicle_text(vehicle_) + ": "; }
+
+  void update_executives() {
+    struct Exec {
+      pairing::Peer peer;
+      dds_guid_t participant;
+    };
+    std::vector<Exec> now;
+    dds_instance_handle_t hs[16];
+    const dds_return_t n = dds_get_matched_subscriptions(writer_, hs, 16);
+    for (dds_return_t i = 0; i < n && i < 16; ++i) {
+      Exec e{};
+      if (pairing::matched_peer(writer_, hs[i], true, e.peer, &e.participant) &&
+          e.peer.role == pairing::kRoleExecutive)
+        now.push_back(e);
+    }
+    std::sort(now.begin(), now.end(), [](const Exec& x, const Exec& y) { return pairing::earlier(x.peer, y.peer); });
+    max_executives_ = std::max(max_executives_, now.size());
+    // The owner's feedback writer: the matched feedback publication of its participant.
+    owner_fb_ = 0;
+    have_owner_ = !now.empty();
+    if (have_owner_) {
+      const dds_return_t m = dds_get_matched_publications(reader_, hs, 16);
+      for (dds_return_t i = 0; i < m && i < 16; ++i) {
+        pairing::Peer p;
+        dds_guid_t g{};
+        if (pairing::matched_peer(reader_, hs[i], false, p, &g) && pairing::same_guid(g, now[0].participant))
+          owner_fb_ = hs[i];
+      }
+    }
+    std::string ids;
+    for (const auto& e : now) ids += pairing::identity(e.peer) + "\n";
+    if (ids == last_ids_) return;
+    last_ids_ = ids;
+    const std::string owner = now.empty() ? std::string() : pairing::identity(now[0].peer);
+    if (!owner_id_.empty() && owner != owner_id_) {
+      std::fprintf(stderr, "%sthe executive that flew it (%s) is gone; %s\n", who().c_str(), owner_desc_.c_str(),
+                   now.empty() ? "no executive reads these sticks now"
+                               : ("now flying " + pairing::describe(now[0].peer)).c_str());
+    }
+    owner_id_ = owner;
+    owner_desc_ = now.empty() ? std::string() : pairing::describe(now[0].peer);
+    if (now.size() > 1) {
+      std::string list;
+      for (std::size_t i = 0; i < now.size(); ++i) {
+        list += (i ? ", " : "") + pairing::describe(now[i].peer) +
+                (i == 0 ? " (flies it: it started first)" : " (holds in failsafe)");
+      }
+      std::fprintf(stderr, "%s%zu executives read these sticks: %s; feedback is taken from %s only\n", who().c_str(),
+                   now.size(), list.c_str(), owner_desc_.c_str());
+    }
+  }
+
+  void update_joysticks() {
+    dds_instance_handle_t hs[16];
+    const dds_return_t n = dds_get_matched_publications(others_, hs, 16);
+    std::vector<std::string> now;
+    for (dds_return_t i = 0; i < n && i < 16; ++i) {
+      pairing::Peer p;
+      if (pairing::matched_peer(others_, hs[i], false, p) && p.role == pairing::kRoleJoystick &&
+          pairing::identity(p) != pairing::identity(self_)) {
+        now.push_back(pairing::identity(p));
+        if (std::find(joysticks_.begin(), joysticks_.end(), now.back()) == joysticks_.end()) {
+          std::fprintf(stderr,
+                       "%sanother joystick writes these sticks too (omniexec-joystick %s): an executive flies from "
+                       "one joystick only and does not take the other's samples; stop one of them\n",
+                       who().c_str(), pairing::describe(p).c_str());
+        }
+      }
+    }
+    joysticks_ = std::move(now);
+  }
+
+  dds_entity_t writer_, reader_, others_;
+  std::string vehicle_;
+  pairing::Peer self_;
+  bool have_owner_ = false;
+  dds_instance_handle_t owner_fb_ = 0;
+  std::string owner_id_, owner_desc_, last_ids_;
+  std::size_t max_executives_ = 0;
+  std::vector<std::string> joysticks_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,9 +211,14 @@ int main(int argc, char** argv) {
   CLI::App app{
       "omniexec-joystick: the haptic joystick as its own process on Cyclone DDS. Publishes the sticks of "
       "a simulated operator (--source finger) or of the real device (--device PATH) at a fixed rate on "
-      "omniexec/joystick/sticks and applies the feedback torques received on omniexec/joystick/feedback. "
-      "The executive reads them with the dds_joystick task (scenarios/remote_joystick.yaml). Loopback only "
-      "unless --config or CYCLONEDDS_URI names a network configuration."};
+      "omniexec/[<vehicle id>/]joystick/sticks and applies the feedback torques received on "
+      "omniexec/[<vehicle id>/]joystick/feedback. The executive reads them with the dds_joystick task "
+      "(scenarios/remote_joystick.yaml) of the same vehicle id; of several executives on one id the one that "
+      "started first flies (the others hold), and only its torques are applied. With the default "
+      "configuration (core/dds/loopback.xml) it sends only on the loopback interface, but Cyclone DDS 0.10 "
+      "binds its two receive ports (7410 + 250 domain + 2 i and one more, UDP) to 0.0.0.0, so they accept "
+      "packets from any interface: firewall them on a networked host (docs/dds.md). --config or "
+      "CYCLONEDDS_URI names a network configuration."};
   app.add_option("--source", o.source, "joystick source plugin: finger (simulated operator) or serial_joystick")
       ->check(CLI::IsMember({"finger", "serial_joystick"}))
       ->capture_default_str();
@@ -108,8 +236,16 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   app.add_option("--config", o.config, "Cyclone DDS XML file (else $CYCLONEDDS_URI, else core/dds/loopback.xml)")
       ->check(CLI::ExistingFile);
-  app.add_option("--sticks-topic", o.sticks_topic, "topic of the sticks written")->capture_default_str();
-  app.add_option("--feedback-topic", o.feedback_topic, "topic of the feedback torques read")->capture_default_str();
+  app.add_option("--vehicle-id", o.vehicle_id,
+                 "the vehicle to fly (the dds_joystick task's vehicle_id): topics omniexec/<id>/joystick/...; "
+                 "empty: omniexec/joystick/...")
+      ->check([](const std::string& v) {
+        return pairing::valid_vehicle_id(v) ? std::string() : std::string("not a vehicle id: ") + pairing::kVehicleIdRule;
+      });
+  app.add_option("--sticks-topic", o.sticks_topic,
+                 "topic of the sticks written (default omniexec/[<vehicle id>/]joystick/sticks)");
+  app.add_option("--feedback-topic", o.feedback_topic,
+                 "topic of the feedback torques read (default omniexec/[<vehicle id>/]joystick/feedback)");
   app.add_option("--deadline", o.deadline,
                  "offered DDS deadline of the sticks writer, s (no longer than the reader's requested deadline)")
       ->check(CLI::Range(0.001, 10.0))
@@ -142,6 +278,9 @@ int main(int argc, char** argv) {
   if (!o.device.empty()) {
     o.source = "serial_joystick";
   }
+  if (o.sticks_topic.empty()) o.sticks_topic = pairing::sticks_topic(o.vehicle_id);
+  if (o.feedback_topic.empty()) o.feedback_topic = pairing::feedback_topic(o.vehicle_id);
+  if (o.sticks_topic == o.feedback_topic) return fail("--sticks-topic and --feedback-topic are both '" + o.sticks_topic + "'");
   std::string params = o.params;
   if (!o.params_file.empty()) {
     if (o.params != "{}") return fail("--params and --params-file: give one of them");
@@ -208,17 +347,30 @@ int main(int argc, char** argv) {
   const bool manual = o.liveliness == "manual_by_participant";
   dds_qset_liveliness(wq, manual ? DDS_LIVELINESS_MANUAL_BY_PARTICIPANT : DDS_LIVELINESS_AUTOMATIC,
                       to_duration(o.lease));
+  // Who writes: for the executives' pairing (omniexec/dds_pairing.hpp).
+  const pairing::Peer self = pairing::self(pairing::kRoleJoystick, o.vehicle_id, pairing::realtime_now_ns());
+  pairing::set_identity(wq, self);
   const dds_entity_t writer = dds_create_writer(pp, st, wq, nullptr);
   dds_delete_qos(wq);
   dds_qos_t* rq = dds_create_qos();
   dds_qset_reliability(rq, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 8);
+  pairing::set_identity(rq, self);
   const dds_entity_t reader = dds_create_reader(pp, ft, rq, nullptr);
   dds_delete_qos(rq);
-  if (writer < 0 || reader < 0) {
+  // Other joysticks on these sticks: writers of the same topic in other
+  // participants (their samples are never read).
+  dds_qos_t* oq = dds_create_qos();
+  dds_qset_reliability(oq, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(oq, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_ignorelocal(oq, DDS_IGNORELOCAL_PARTICIPANT);
+  const dds_entity_t others = dds_create_reader(pp, st, oq, nullptr);
+  dds_delete_qos(oq);
+  if (writer < 0 || reader < 0 || others < 0) {
     dds_delete(pp);
     return fail("cannot create the sticks writer or the feedback reader");
   }
+  Pairing pair(writer, reader, others, o.vehicle_id, self);
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -260,12 +412,14 @@ int main(int argc, char** argv) {
   double tau[omniexec::kStickAxes] = {};
   dds_instance_handle_t fb_writer = 0;
   std::uint64_t fb_seq = 0;
-  std::uint64_t written = 0, write_errors = 0, fb_ok = 0, fb_bad = 0, fb_clipped = 0, fb_timeouts = 0;
+  std::uint64_t written = 0, write_errors = 0, fb_ok = 0, fb_bad = 0, fb_clipped = 0, fb_timeouts = 0,
+                fb_unpaired = 0;
   bool fb_timed_out = true;
 
   for (std::int64_t k = 0; steps < 0 || k < steps; ++k) {
     if (g_signal.load() != 0) break;
-    // 1. Feedback torques.
+    // 1. Feedback torques, from the executive that flies this vehicle id only.
+    pair.update();
     omniexec_dds_HapticFeedback buf[8];
     void* ptrs[8];
     dds_sample_info_t info[8];
@@ -273,6 +427,10 @@ int main(int argc, char** argv) {
     for (dds_return_t n; (n = dds_take(reader, ptrs, info, 8, 8)) > 0;) {
       for (int i = 0; i < n; ++i) {
         if (!info[i].valid_data) continue;
+        if (!pair.from_owner(info[i].publication_handle)) {
+          ++fb_unpaired;
+          continue;
+        }
         const auto& m = buf[i];
         bool finite = true;
         for (double v : m.tau) finite = finite && std::isfinite(v);
@@ -328,10 +486,12 @@ int main(int argc, char** argv) {
   if (!o.quiet) {
     std::printf(
         "omniexec-joystick: %llu sticks samples written (%llu errors); feedback: %llu accepted, %llu rejected "
-        "(non-finite or out of order), %llu torques clipped, %llu timeouts%s\n",
+        "(non-finite or out of order), %llu from an executive that does not fly it, %llu torques clipped, %llu "
+        "timeouts; at most %zu executives on it at once%s\n",
         static_cast<unsigned long long>(written), static_cast<unsigned long long>(write_errors),
         static_cast<unsigned long long>(fb_ok), static_cast<unsigned long long>(fb_bad),
-        static_cast<unsigned long long>(fb_clipped), static_cast<unsigned long long>(fb_timeouts),
+        static_cast<unsigned long long>(fb_unpaired), static_cast<unsigned long long>(fb_clipped),
+        static_cast<unsigned long long>(fb_timeouts), pair.max_executives(),
         g_signal.load() != 0 ? (g_signal.load() == SIGINT ? " (SIGINT)" : " (SIGTERM)") : "");
   }
   return 0;

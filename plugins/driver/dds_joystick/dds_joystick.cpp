@@ -12,8 +12,14 @@
 //   accept  = all fields finite, |left|, |right| <= stick_limit, |body| <= body_limit,
 //             |rate| <= rate_limit, valid in {0, 1}, seq > the writer's last seq,
 //             (max_age > 0) |now_realtime - stamp_ns| <= max_age
+//   paired  = no other executive on this vehicle id started before this one
+//             (omniexec/dds_pairing.hpp), and the sample's writer is the joystick of
+//             the last accepted sample, or that one is gone (unmatched, liveliness
+//             lost) or has been silent for failsafe_timeout (else the sample is not
+//             taken: samples_unpaired)
 //   live    = an accepted sample, now - t_arrival <= failsafe_timeout, no deadline
-//             missed since it, a live writer (liveliness), and its valid = 1
+//             missed since it, a live writer (liveliness), its valid = 1, and no other
+//             executive owns this vehicle id's joystick
 //   sticks  = the latest accepted sample when live, else centred, level, rates 0, valid 0
 //
 // t_arrival is the I/O thread's CLOCK_MONOTONIC when it took the sample; the
@@ -26,17 +32,21 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "omniexec/dds_domain.hpp"
+#include "omniexec/dds_pairing.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniexec_signals.h"
 #include "realtime/spsc_ring.hpp"
@@ -109,10 +119,19 @@ class DdsJoystick final : public Task {
     spec.param_int("domain", 0).range(0, 230).doc("DDS domain id (the omniexec-joystick's --domain)");
     spec.param_string("config", "")
         .doc("Cyclone DDS XML file (relative to the scenario file); empty: $CYCLONEDDS_URI, "
-             "else the shipped loopback-only core/dds/loopback.xml");
-    spec.param_string("sticks_topic", "omniexec/joystick/sticks").doc("topic of the sticks (type Sticks)");
-    spec.param_string("feedback_topic", "omniexec/joystick/feedback")
-        .doc("topic of the feedback torques written back (type HapticFeedback)");
+             "else the shipped core/dds/loopback.xml (sends on lo only; receive ports on 0.0.0.0: docs/dds.md)");
+    spec.param_string("vehicle_id", "")
+        .doc("the vehicle this joystick link belongs to (omniexec-joystick's --vehicle-id): topics "
+             "omniexec/<id>/joystick/sticks, .../feedback, omniexec/<id>/events; empty: omniexec/joystick/..., "
+             "omniexec/events. 1 to 32 letters, digits or '_'");
+    spec.param_string("sticks_topic", "")
+        .doc("topic of the sticks (type Sticks); empty: omniexec/[<vehicle_id>/]joystick/sticks");
+    spec.param_string("feedback_topic", "")
+        .doc("topic of the feedback torques written back (type HapticFeedback); empty: "
+             "omniexec/[<vehicle_id>/]joystick/feedback");
+    spec.param_double("pairing_wait", 0.25).unit("s").range(0.0, 10.0)
+        .doc("configure() waits this long for discovery to show an executive that already flies this "
+             "vehicle id's joystick (then this one holds), before the first step");
     spec.param_double("failsafe_timeout", 0.1).unit("s").range(0.001, 10.0)
         .doc("no valid sample accepted for longer than this: failsafe (sticks.valid = 0)");
     spec.param_double("deadline", 0.1).unit("s").range(0.001, 10.0)
@@ -157,6 +176,11 @@ class DdsJoystick final : public Task {
                                           "(meaningful with synchronised clocks)");
     spec.output<Scalar>("feedback_sent", "feedback samples written since activate()");
     spec.output<Scalar>("feedback_non_finite", "steps with a non-finite feedback torque (sent as 0)");
+    spec.output<Scalar>("other_executives",
+                        "other executives on this vehicle id's joystick topics now (seen in discovery)");
+    spec.output<Scalar>("samples_unpaired",
+                        "samples not taken: from a joystick other than the paired one, or while another "
+                        "executive owns this vehicle id's joystick");
   }
 
   DdsJoystick() = default;
@@ -186,10 +210,15 @@ class DdsJoystick final : public Task {
     max_age_ns_ = std::llround(nonneg(params, "max_age", "s") * 1e9);
     const double fb_rate = positive(params, "feedback_rate", "Hz");
     send_period_ns_ = std::llround(1e9 / fb_rate);
-    const std::string& sticks_topic = params.get_string("sticks_topic");
-    const std::string& feedback_topic = params.get_string("feedback_topic");
-    if (sticks_topic.empty()) throw ConfigError("sticks_topic is empty");
-    if (feedback_topic.empty()) throw ConfigError("feedback_topic is empty");
+    vehicle_ = params.get_string("vehicle_id");
+    if (!dds_pairing::valid_vehicle_id(vehicle_))
+      throw ConfigError("vehicle_id = '" + vehicle_ + "' is not a vehicle id: " + dds_pairing::kVehicleIdRule);
+    const std::string sticks_topic = params.get_string("sticks_topic").empty() ? dds_pairing::sticks_topic(vehicle_)
+                                                                              : params.get_string("sticks_topic");
+    const std::string feedback_topic = params.get_string("feedback_topic").empty()
+                                           ? dds_pairing::feedback_topic(vehicle_)
+                                           : params.get_string("feedback_topic");
+    const double pairing_wait = nonneg(params, "pairing_wait", "s");
     if (sticks_topic == feedback_topic)
       throw ConfigError("sticks_topic and feedback_topic are both '" + sticks_topic + "'");
 
@@ -211,6 +240,8 @@ class DdsJoystick final : public Task {
     out_latency_ = &ports.output<Scalar>("sample_latency");
     out_sent_ = &ports.output<Scalar>("feedback_sent");
     out_fb_non_finite_ = &ports.output<Scalar>("feedback_non_finite");
+    out_others_ = &ports.output<Scalar>("other_executives");
+    out_unpaired_ = &ports.output<Scalar>("samples_unpaired");
 
     const dds_domain::Selection sel = select_config(params, ctx, domain);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
@@ -221,6 +252,9 @@ class DdsJoystick final : public Task {
                         " (CYCLONEDDS_URI=" + uri_ + "): " + why);
     }
     dds_domain::record(domain, sel);
+    dds_pairing::record_vehicle(domain, vehicle_);
+    self_ = dds_pairing::self(dds_pairing::kRoleExecutive, vehicle_, dds_pairing::realtime_now_ns());
+    sticks_topic_ = sticks_topic;
     auto check = [&](dds_entity_t e, const std::string& what) {
       if (e < 0) {
         const std::string why = dds_strretcode(e);
@@ -241,6 +275,7 @@ class DdsJoystick final : public Task {
     dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 16);
     dds_qset_deadline(rq, to_duration(deadline));
     dds_qset_liveliness(rq, kind, to_duration(lease));
+    dds_pairing::set_identity(rq, self_);  // who reads: for omniexec-joystick's pairing
     reader_ = check(dds_create_reader(participant_, st, rq, nullptr), "reader " + sticks_topic);
     dds_delete_qos(rq);
     dds_set_status_mask(reader_, DDS_DATA_AVAILABLE_STATUS | DDS_LIVELINESS_CHANGED_STATUS |
@@ -254,26 +289,44 @@ class DdsJoystick final : public Task {
     dds_qset_reliability(fq, DDS_RELIABILITY_BEST_EFFORT, 0);
     dds_qset_history(fq, DDS_HISTORY_KEEP_LAST, 1);
     dds_qset_durability(fq, DDS_DURABILITY_VOLATILE);
+    dds_pairing::set_identity(fq, self_);
     feedback_writer_ = check(dds_create_writer(participant_, ft, fq, nullptr), "writer " + feedback_topic);
     dds_delete_qos(fq);
+    // Other executives on this vehicle id: the writers of the same feedback
+    // topic in other participants, with their identities (owner rule:
+    // omniexec/dds_pairing.hpp). Their samples are never read.
+    dds_qos_t* oq = dds_create_qos();
+    dds_qset_reliability(oq, DDS_RELIABILITY_BEST_EFFORT, 0);
+    dds_qset_history(oq, DDS_HISTORY_KEEP_LAST, 1);
+    dds_qset_ignorelocal(oq, DDS_IGNORELOCAL_PARTICIPANT);
+    rivals_ = check(dds_create_reader(participant_, ft, oq, nullptr), "reader " + feedback_topic);
+    dds_delete_qos(oq);
+    dds_set_status_mask(rivals_, DDS_SUBSCRIPTION_MATCHED_STATUS);
     // Failsafe events: the run-events topic with the bridge's QoS (reliable,
     // transient-local, keep-last 16).
+    const std::string events_topic = dds_pairing::events_topic(vehicle_);
     const dds_entity_t et = check(
-        dds_create_topic(participant_, &omniexec_dds_RunEvent_desc, "omniexec/events", nullptr, nullptr),
-        "topic omniexec/events");
+        dds_create_topic(participant_, &omniexec_dds_RunEvent_desc, events_topic.c_str(), nullptr, nullptr),
+        "topic " + events_topic);
     dds_qos_t* eq = dds_create_qos();
     dds_qset_reliability(eq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_history(eq, DDS_HISTORY_KEEP_LAST, 16);
     dds_qset_durability(eq, DDS_DURABILITY_TRANSIENT_LOCAL);
-    event_writer_ = check(dds_create_writer(participant_, et, eq, nullptr), "writer omniexec/events");
+    event_writer_ = check(dds_create_writer(participant_, et, eq, nullptr), "writer " + events_topic);
     dds_delete_qos(eq);
 
     waitset_ = check(dds_create_waitset(participant_), "waitset");
     guard_ = check(dds_create_guardcondition(participant_), "guard condition");
     dds_waitset_attach(waitset_, reader_, reader_);
+    dds_waitset_attach(waitset_, rivals_, rivals_);
     dds_waitset_attach(waitset_, guard_, guard_);
     stop_.store(false, std::memory_order_relaxed);
+    owner_.store(true, std::memory_order_relaxed);
     thread_ = std::thread([this] { io_loop(); });
+    // Discovery of an executive that already flies this vehicle id (the I/O
+    // thread sees its feedback writer): before the first step, so that this
+    // one never flies a joystick that another executive owns.
+    if (pairing_wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(pairing_wait));
   }
 
   /// Non-real-time: counters restart from zero, the outputs from "no sample
@@ -287,6 +340,7 @@ class DdsJoystick final : public Task {
     base_deadline_ = deadline_missed_.load();
     base_liveliness_ = liveliness_lost_.load();
     base_sent_ = sent_.load();
+    base_unpaired_ = unpaired_.load();
     // Only samples taken from now on count as live.
     frames_.update();
     activation_n_ = frames_.front().n;
@@ -328,6 +382,7 @@ class DdsJoystick final : public Task {
       if (!alive_.load(std::memory_order_acquire)) reason |= kLiveliness;
       if (s.valid != 1.0) reason |= kSourceInvalid;
     }
+    if (!owner_.load(std::memory_order_acquire)) reason |= kNotOwner;
     const bool live = reason == 0;
     if (live != was_live_) {
       if (live) ++resumes_;
@@ -357,6 +412,7 @@ class DdsJoystick final : public Task {
   static constexpr int kDeadline = omniexec_dds_kFailsafeDeadline;
   static constexpr int kLiveliness = omniexec_dds_kFailsafeLiveliness;
   static constexpr int kSourceInvalid = omniexec_dds_kFailsafeSourceInvalid;
+  static constexpr int kNotOwner = omniexec_dds_kFailsafeNotOwner;
 
   // --- configure() helpers (non-real-time) ---
   static double positive(const Params& params, const char* name, const char* unit) {
@@ -419,7 +475,11 @@ class DdsJoystick final : public Task {
       if (event_writer_ > 0) dds_wait_for_acks(event_writer_, DDS_MSECS(500));
       dds_delete(participant_);
     }
-    participant_ = reader_ = feedback_writer_ = event_writer_ = waitset_ = guard_ = 0;
+    participant_ = reader_ = feedback_writer_ = event_writer_ = waitset_ = guard_ = rivals_ = 0;
+    rivals_seen_.clear();
+    others_reported_n_ = 0;
+    other_executives_.store(0, std::memory_order_relaxed);
+    owner_.store(true, std::memory_order_relaxed);
   }
 
   // --- real-time side ---
@@ -452,6 +512,8 @@ class DdsJoystick final : public Task {
     out_latency_->value = s.latency;
     out_sent_->value = since(sent_, base_sent_);
     out_fb_non_finite_->value = static_cast<double>(fb_non_finite_);
+    out_others_->value = static_cast<double>(other_executives_.load(std::memory_order_relaxed));
+    out_unpaired_->value = since(unpaired_, base_unpaired_);
   }
 
   static double since(const std::atomic<std::uint64_t>& c, std::uint64_t base) noexcept {
@@ -464,8 +526,8 @@ class DdsJoystick final : public Task {
     bool sent_neutral = true;
     while (!stop_.load(std::memory_order_acquire)) {
       const std::int64_t wait = std::max<std::int64_t>(0, next_send - clock_ns(CLOCK_MONOTONIC));
-      dds_attach_t fired[2];
-      dds_waitset_wait(waitset_, fired, 2, wait);
+      dds_attach_t fired[3];
+      dds_waitset_wait(waitset_, fired, 3, wait);
       dds_set_guardcondition(guard_, false);
       poll_status();
       take_samples();
@@ -474,7 +536,7 @@ class DdsJoystick final : public Task {
       if (now >= next_send) {
         next_send += send_period_ns_;
         if (next_send <= now) next_send = now + send_period_ns_;  // no catch-up burst
-        if (active_.load(std::memory_order_acquire)) {
+        if (active_.load(std::memory_order_acquire) && owner_.load(std::memory_order_relaxed)) {
           feedback_.update();
           const FeedbackFrame& f = feedback_.front();
           write_feedback(f.tau, f.tick, f.t);
@@ -526,6 +588,8 @@ class DdsJoystick final : public Task {
     dds_liveliness_changed_status_t lc{};
     if (dds_get_liveliness_changed_status(reader_, &lc) == DDS_RETCODE_OK) {
       const bool alive = lc.alive_count > 0;
+      // The paired joystick lost its liveliness (or none is left): another may pair.
+      if (!alive || (lc.not_alive_count_change > 0 && lc.last_publication_handle == last_writer_)) release_pairing();
       if (was_alive_ && !alive) liveliness_lost_.fetch_add(1, std::memory_order_relaxed);
       was_alive_ = alive;
       alive_.store(alive, std::memory_order_release);
@@ -551,7 +615,100 @@ class DdsJoystick final : public Task {
     dds_subscription_matched_status_t sm{};
     if (dds_get_subscription_matched_status(reader_, &sm) == DDS_RETCODE_OK) {
       writers_.store(sm.current_count, std::memory_order_relaxed);
+      if (sm.current_count_change < 0 && last_writer_ != 0) {
+        // The paired joystick's writer is gone (a joystick process that exits): another may pair.
+        dds_instance_handle_t hs[16];
+        const dds_return_t n = dds_get_matched_publications(reader_, hs, 16);
+        bool present = false;
+        for (dds_return_t i = 0; i < n && i < 16; ++i) present = present || hs[i] == last_writer_;
+        if (!present && n <= 16) release_pairing();
+      }
     }
+    dds_subscription_matched_status_t rm{};
+    if (dds_get_subscription_matched_status(rivals_, &rm) == DDS_RETCODE_OK && (rm.total_count_change > 0 ||
+                                                                                rm.current_count_change != 0)) {
+      update_rivals();
+    }
+  }
+
+  // I/O thread: the other executives on this vehicle id (the writers of the
+  // feedback topic in other participants that carry an omniexec identity),
+  // whether one of them owns the joystick (started first), and what changed,
+  // on stderr.
+  void update_rivals() noexcept {
+    try {
+      dds_instance_handle_t handles[16];
+      const dds_return_t n = dds_get_matched_publications(rivals_, handles, 16);
+      std::vector<dds_pairing::Peer> now;
+      for (dds_return_t i = 0; i < n && i < 16; ++i) {
+        dds_pairing::Peer p;
+        if (dds_pairing::matched_peer(rivals_, handles[i], false, p) && p.role == dds_pairing::kRoleExecutive &&
+            dds_pairing::identity(p) != dds_pairing::identity(self_)) {
+          now.push_back(p);
+        }
+      }
+      const dds_pairing::Peer* first = nullptr;
+      for (const auto& p : now) {
+        if (dds_pairing::earlier(p, self_) && (first == nullptr || dds_pairing::earlier(p, *first))) first = &p;
+      }
+      const bool owner = first == nullptr;
+      const std::string who = "dds_joystick: " + dds_pairing::vehicle_text(vehicle_) + " (" + sticks_topic_ + "): ";
+      for (const auto& p : now) {
+        bool known = false;
+        for (const auto& q : rivals_seen_) known = known || dds_pairing::identity(q) == dds_pairing::identity(p);
+        if (known) continue;
+        const double dt = static_cast<double>(p.since_ns - self_.since_ns) * 1e-9;
+        if (dds_pairing::earlier(p, self_)) {
+          std::fprintf(stderr,
+                       "%sanother executive already reads this joystick: omniexec %s, started %.3f s before this "
+                       "one; it keeps the joystick, this executive holds in failsafe (reason 32) while it is there\n",
+                       who.c_str(), dds_pairing::describe(p).c_str(), -dt);
+        } else {
+          std::fprintf(stderr,
+                       "%sa second executive reads this joystick: omniexec %s, started %.3f s after this one; it "
+                       "holds in failsafe, this executive keeps the joystick\n",
+                       who.c_str(), dds_pairing::describe(p).c_str(), dt);
+        }
+      }
+      for (const auto& q : rivals_seen_) {
+        bool still = false;
+        for (const auto& p : now) still = still || dds_pairing::identity(q) == dds_pairing::identity(p);
+        if (!still) {
+          std::fprintf(stderr, "%sthe other executive (omniexec %s) is gone%s\n", who.c_str(),
+                       dds_pairing::describe(q).c_str(),
+                       owner && !owner_.load(std::memory_order_relaxed) ? "; this executive takes the joystick" : "");
+        }
+      }
+      rivals_seen_ = std::move(now);
+      other_executives_.store(static_cast<std::uint32_t>(rivals_seen_.size()), std::memory_order_relaxed);
+      owner_.store(owner, std::memory_order_release);
+    } catch (...) {
+      // (allocation failure on the I/O thread: keep the last view)
+    }
+  }
+
+  // I/O thread: the next accepted sample, from any joystick, pairs.
+  void release_pairing() noexcept { paired_arrival_ns_ = std::numeric_limits<std::int64_t>::min() / 2; }
+
+  // I/O thread: a sticks sample of writer `writer` that is not this
+  // executive's to fly (another executive owns the joystick, or it comes from
+  // a joystick other than the paired one while that one is live): counted,
+  // and a new such joystick reported once.
+  void unpaired(dds_instance_handle_t writer) noexcept {
+    unpaired_.fetch_add(1, std::memory_order_relaxed);
+    if (!owner_.load(std::memory_order_relaxed) || writer == last_writer_) return;
+    for (std::size_t i = 0; i < others_reported_n_; ++i)
+      if (others_reported_[i] == writer) return;
+    if (others_reported_n_ < others_reported_.size()) others_reported_[others_reported_n_++] = writer;
+    dds_pairing::Peer other, paired;
+    const bool o = dds_pairing::matched_peer(reader_, writer, false, other);
+    const bool p = dds_pairing::matched_peer(reader_, last_writer_, false, paired);
+    std::fprintf(stderr,
+                 "dds_joystick: %s (%s): a second joystick writes the sticks (%s); its samples are not taken "
+                 "(samples_unpaired) while the paired joystick (%s) is live\n",
+                 dds_pairing::vehicle_text(vehicle_).c_str(), sticks_topic_.c_str(),
+                 o ? ("omniexec-joystick " + dds_pairing::describe(other)).c_str() : "a writer without an omniexec identity",
+                 p ? ("omniexec-joystick " + dds_pairing::describe(paired)).c_str() : "a writer without an omniexec identity");
   }
 
   void take_samples() noexcept {
@@ -566,7 +723,19 @@ class DdsJoystick final : public Task {
       const std::int64_t wall = clock_ns(CLOCK_REALTIME);
       for (int i = 0; i < n; ++i) {
         if (!info[i].valid_data) continue;  // an unregister/dispose notification
+        // Pairing: only this executive's joystick flies it: none while another
+        // executive owns this vehicle id's joystick, and only the joystick of
+        // the last accepted sample until it is gone or has been silent for
+        // failsafe_timeout (release_pairing()).
+        const dds_instance_handle_t w = info[i].publication_handle;
+        if (!owner_.load(std::memory_order_relaxed) ||
+            (last_writer_ != 0 && w != last_writer_ && arrival - paired_arrival_ns_ <= timeout_ns_)) {
+          unpaired(w);
+          continue;
+        }
+        const std::uint64_t before = ok_.load(std::memory_order_relaxed);
         accept(buf[i], info[i], arrival, wall);
+        if (ok_.load(std::memory_order_relaxed) != before) paired_arrival_ns_ = arrival;
       }
     }
   }
@@ -613,6 +782,9 @@ class DdsJoystick final : public Task {
   double body_limit_ = kDefaultBodyLimit;
   double rate_limit_ = kDefaultRateLimit;
   std::string uri_;
+  std::string vehicle_;       // vehicle_id
+  std::string sticks_topic_;
+  dds_pairing::Peer self_;    // this executive's identity (USER_DATA)
 
   // Ports.
   const HapticFeedback* feedback_in_ = nullptr;
@@ -620,10 +792,12 @@ class DdsJoystick final : public Task {
   Scalar *out_link_lost_ = nullptr, *out_reason_ = nullptr, *out_entries_ = nullptr, *out_resumes_ = nullptr,
          *out_ok_ = nullptr, *out_non_finite_ = nullptr, *out_range_ = nullptr, *out_order_ = nullptr,
          *out_stale_ = nullptr, *out_deadline_ = nullptr, *out_liveliness_ = nullptr, *out_writers_ = nullptr,
-         *out_age_ = nullptr, *out_latency_ = nullptr, *out_sent_ = nullptr, *out_fb_non_finite_ = nullptr;
+         *out_age_ = nullptr, *out_latency_ = nullptr, *out_sent_ = nullptr, *out_fb_non_finite_ = nullptr,
+         *out_others_ = nullptr, *out_unpaired_ = nullptr;
 
   // DDS entities (I/O thread after configure()).
-  dds_entity_t participant_ = 0, reader_ = 0, feedback_writer_ = 0, event_writer_ = 0, waitset_ = 0, guard_ = 0;
+  dds_entity_t participant_ = 0, reader_ = 0, feedback_writer_ = 0, event_writer_ = 0, waitset_ = 0, guard_ = 0,
+               rivals_ = 0;
 
   // Hand-over between the threads.
   realtime::TripleBuffer<StickFrame> frames_;       // I/O thread -> step()
@@ -634,6 +808,9 @@ class DdsJoystick final : public Task {
   std::atomic<std::uint64_t> deadline_missed_{0}, liveliness_lost_{0}, sent_{0}, events_dropped_{0};
   std::atomic<std::uint64_t> deadline_mark_{0};  // accepted count + 1 at the last deadline miss
   std::atomic<std::uint32_t> writers_{0};
+  std::atomic<std::uint32_t> other_executives_{0};
+  std::atomic<bool> owner_{true};  // no other executive on this vehicle id started first
+  std::atomic<std::uint64_t> unpaired_{0};
   std::atomic<bool> alive_{false};
   std::atomic<bool> active_{false};
   std::atomic<bool> stop_{false};
@@ -641,7 +818,7 @@ class DdsJoystick final : public Task {
 
   // step() side.
   std::uint64_t base_ok_ = 0, base_non_finite_ = 0, base_range_ = 0, base_order_ = 0, base_stale_ = 0,
-                base_deadline_ = 0, base_liveliness_ = 0, base_sent_ = 0;
+                base_deadline_ = 0, base_liveliness_ = 0, base_sent_ = 0, base_unpaired_ = 0;
   std::uint64_t activation_n_ = 0;
   std::uint64_t entries_ = 0, resumes_ = 0, fb_non_finite_ = 0;
   bool was_live_ = false;
@@ -652,6 +829,10 @@ class DdsJoystick final : public Task {
   std::uint64_t last_seq_ = 0;
   std::uint64_t feedback_seq_ = 0;
   bool was_alive_ = false;
+  std::int64_t paired_arrival_ns_ = 0;             // the last accepted sample's arrival (of last_writer_)
+  std::vector<dds_pairing::Peer> rivals_seen_;     // other executives on this vehicle id, last view
+  std::array<dds_instance_handle_t, 16> others_reported_{};  // second joysticks already reported
+  std::size_t others_reported_n_ = 0;
 };
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "omniexec/dds_pairing.hpp"
 #include "omniexec/testing.hpp"
 #include "omniexec_signals.h"
 #include "support/alloc_counter.hpp"
@@ -48,10 +49,11 @@ std::string params(int domain, const std::string& extra = "") {
 struct Joystick {
   dds_entity_t pp = 0, topic = 0, writer = 0;
   std::uint64_t seq = 0;
-  explicit Joystick(int domain, double deadline = 0.3, double lease = 0.3) {
+  explicit Joystick(int domain, double deadline = 0.3, double lease = 0.3,
+                    const char* name = "omniexec/joystick/sticks") {
     pp = dds_create_participant(domain, nullptr, nullptr);
     EXPECT_GT(pp, 0);
-    topic = dds_create_topic(pp, &omniexec_dds_Sticks_desc, "omniexec/joystick/sticks", nullptr, nullptr);
+    topic = dds_create_topic(pp, &omniexec_dds_Sticks_desc, name, nullptr, nullptr);
     EXPECT_GT(topic, 0);
     open_writer(deadline, lease);
   }
@@ -134,6 +136,42 @@ bool failsafe_output(const Sticks& s) {
 
 using EventReader = test::DdsEventReader;
 
+// Another executive's dds_joystick on the same vehicle id, as discovery shows
+// it: a feedback writer with an executive's identity (omniexec/dds_pairing.hpp)
+// that came up at `since_ns`. It writes nothing.
+struct OtherExecutive {
+  dds_entity_t pp = 0, writer = 0;
+  OtherExecutive(int domain, std::int64_t since_ns, const char* topic = "omniexec/joystick/feedback") {
+    pp = dds_create_participant(domain, nullptr, nullptr);
+    const dds_entity_t t = dds_create_topic(pp, &omniexec_dds_HapticFeedback_desc, topic, nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+    dds_pairing::Peer p = dds_pairing::self(dds_pairing::kRoleExecutive, "", since_ns);
+    p.pid += 100000;  // another process, as far as the identity goes
+    dds_pairing::set_identity(q, p);
+    writer = dds_create_writer(pp, t, q, nullptr);
+    dds_delete_qos(q);
+    EXPECT_GT(writer, 0);
+  }
+  ~OtherExecutive() { close(); }
+  void close() {
+    if (pp > 0) dds_delete(pp);
+    pp = 0;
+  }
+};
+
+std::int64_t realtime_ns() { return dds_pairing::realtime_now_ns(); }
+
+// Feedback samples received on `reader` since the last call.
+int feedback_count(dds_entity_t reader) {
+  int n = 0;
+  omniexec_dds_HapticFeedback got{};
+  void* p = &got;
+  dds_sample_info_t info;
+  while (dds_take(reader, &p, &info, 1, 1) > 0) n += info.valid_data ? 1 : 0;
+  return n;
+}
+
 TEST(DdsJoystick, DescribesItsPortsAndDefaults) {
   use_loopback();
   PluginHarness h("dds_joystick", params(kDomain));
@@ -175,6 +213,8 @@ TEST(DdsJoystick, RefusesBadParameters) {
           "sticks_topic and feedback_topic are both 'omniexec/joystick/sticks'");
   refused(params(kDomain, "failsafe_timeout: 0"), "failsafe_timeout");
   refused(params(kDomain, "domain: 231"), "domain");
+  refused(params(kDomain, "vehicle_id: 'a/b'"), "vehicle_id = 'a/b' is not a vehicle id");
+  refused(params(kDomain, "vehicle_id: joystick"), "vehicle_id = 'joystick' is not a vehicle id");
   {
     // A domain already running in this process, brought up by an omniexec
     // component (here another dds_joystick with the shipped loopback.xml; in
@@ -505,6 +545,142 @@ TEST(DdsJoystick, StepDoesNotAllocate) {
   feeder.join();
   EXPECT_EQ(test::g_allocations.load(), 0) << "allocations in dds_joystick's step() over 3000 steps";
   EXPECT_GT(out(h, "samples_ok"), 0.0);
+  // An executive that started first appears on the vehicle id: this one
+  // holds (reason 32), its step() takes that path, still without allocating.
+  OtherExecutive first(dom, realtime_ns() - 60'000'000'000LL);
+  ASSERT_TRUE(step_until(h, [&] { return static_cast<int>(out(h, "failsafe_reason")) & omniexec_dds_kFailsafeNotOwner; }));
+  test::g_allocations = 0;
+  test::t_counting = true;
+  for (long k = 0; k < 1000; ++k, ++steps) {
+    h.task()->step(StepContext{steps, steps * 1e-3, 1e-3});
+    if (k % 100 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  test::t_counting = false;
+  EXPECT_EQ(test::g_allocations.load(), 0) << "allocations in step() while another executive owns the joystick";
+  EXPECT_EQ(out(h, "link_lost"), 1.0);
+  EXPECT_EQ(out(h, "other_executives"), 1.0);
+}
+
+// Two executives on one vehicle id: the one that started first owns the
+// joystick. This one, seeing an earlier one (a stand-in with an executive's
+// identity), holds in failsafe with reason 32, takes no sample
+// (samples_unpaired) and writes no feedback; when that one goes, it takes
+// the joystick: samples flow, it resumes and writes feedback. A later one
+// changes nothing for it (it is counted, and it holds).
+TEST(DdsJoystick, HoldsWhileAnEarlierExecutiveOwnsTheVehicleIdAndTakesOverWhenItGoes) {
+  use_loopback();
+  const int dom = kDomain + 11;
+  OtherExecutive first(dom, realtime_ns() - 60'000'000'000LL);
+  PluginHarness h("dds_joystick", params(dom, "failsafe_timeout: 5, deadline: 5, lease: 5"));
+  h.configure();  // waits pairing_wait (0.25 s): `first` is usually known before the first step
+  h.activate();
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "other_executives") == 1.0; }));
+  EXPECT_EQ(out(h, "failsafe_reason"), omniexec_dds_kFailsafeNoSample | omniexec_dds_kFailsafeNotOwner);
+  const dds_entity_t rp = dds_create_participant(dom, nullptr, nullptr);
+  const dds_entity_t ft =
+      dds_create_topic(rp, &omniexec_dds_HapticFeedback_desc, "omniexec/joystick/feedback", nullptr, nullptr);
+  const dds_entity_t fb = dds_create_reader(rp, ft, nullptr, nullptr);
+  Joystick js(dom, 5.0, 5.0);
+  ASSERT_TRUE(step_until(h, [&] { return js.matched(); }));
+  js.write(Joystick::good());
+  js.write(Joystick::good());
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_unpaired") == 2.0; }));
+  EXPECT_EQ(out(h, "samples_ok"), 0.0);
+  EXPECT_EQ(out(h, "link_lost"), 1.0);
+  EXPECT_TRUE(failsafe_output(h.output<Sticks>("sticks")));
+  EXPECT_NE(static_cast<int>(out(h, "failsafe_reason")) & omniexec_dds_kFailsafeNotOwner, 0);
+  // Not owner: no torque goes to the joystick (100 Hz otherwise).
+  for (int i = 0; i < 200; ++i) {
+    h.step();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(feedback_count(fb), 0) << "a holding executive wrote feedback";
+  EXPECT_EQ(out(h, "feedback_sent"), 0.0);
+  // The owner goes: this one takes the joystick.
+  first.close();
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "other_executives") == 0.0; }));
+  js.write(Joystick::good());
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "link_lost") == 0.0; }));
+  EXPECT_EQ(out(h, "samples_ok"), 1.0);
+  EXPECT_EQ(out(h, "resumes"), 1.0);
+  EXPECT_EQ(out(h, "failsafe_reason"), 0.0);
+  ASSERT_TRUE(step_until(h, [&] { return feedback_count(fb) > 0; }));
+  // A later executive: counted; this one keeps the joystick.
+  OtherExecutive later(dom, realtime_ns() + 60'000'000'000LL);
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "other_executives") == 1.0; }));
+  js.write(Joystick::good());
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_ok") == 2.0; }));
+  h.step();
+  EXPECT_EQ(out(h, "link_lost"), 0.0);
+  EXPECT_EQ(out(h, "samples_unpaired"), 2.0);
+  dds_delete(rp);
+}
+
+// Two joysticks on one vehicle id: the executive takes the samples of the one
+// it paired with (the writer of the last accepted sample) and not the
+// other's (samples_unpaired, never on the sticks port), until the paired one
+// has been silent for failsafe_timeout: then the other one pairs.
+TEST(DdsJoystick, TakesOnlyThePairedJoystick) {
+  use_loopback();
+  const int dom = kDomain + 12;
+  PluginHarness h("dds_joystick", params(dom, "failsafe_timeout: 0.3, deadline: 5, lease: 5"));
+  h.configure();
+  h.activate();
+  Joystick a(dom, 5.0, 5.0), b(dom, 5.0, 5.0);
+  ASSERT_TRUE(step_until(h, [&] { return a.matched() && b.matched(); }));
+  const omniexec_dds_Sticks sa = Joystick::good();
+  omniexec_dds_Sticks sb = Joystick::good();
+  sb.right[1] = 0.77;  // b's mark
+  a.write(sa);
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_ok") == 1.0; }));
+  for (int i = 0; i < 3; ++i) {
+    b.write(sb);
+    a.write(sa);
+  }
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_unpaired") == 3.0 && out(h, "samples_ok") == 4.0; },
+                         [&] { ASSERT_TRUE(same_as(h.output<Sticks>("sticks"), sa)) << "b reached the sticks"; }));
+  EXPECT_EQ(out(h, "writers"), 2.0);
+  // a goes silent: after failsafe_timeout b pairs and flies.
+  std::atomic<bool> quit{false};
+  std::thread feeder([&] {
+    while (!quit.load()) {
+      b.write(sb);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  const bool paired_b = step_until(h, [&] { return h.output<Sticks>("sticks").right[1] == 0.77; });
+  quit = true;
+  feeder.join();
+  ASSERT_TRUE(paired_b);
+  EXPECT_EQ(out(h, "link_lost"), 0.0);
+  EXPECT_GE(out(h, "failsafe_entries"), 1.0);  // a's silence: timeout, before b paired
+}
+
+// The vehicle id names the joystick link's topics: omniexec/<id>/joystick/sticks
+// and .../feedback, and the events omniexec/<id>/events. A joystick on the
+// default names does not reach it.
+TEST(DdsJoystick, VehicleIdNamesItsTopics) {
+  use_loopback();
+  const int dom = kDomain + 13;
+  EventReader events(dom, "omniexec/uav5/events");
+  PluginHarness h("dds_joystick", params(dom, "vehicle_id: uav5, failsafe_timeout: 5, deadline: 5, lease: 5"));
+  h.configure();
+  h.activate();
+  Joystick plain(dom, 5.0, 5.0);
+  Joystick mine(dom, 5.0, 5.0, "omniexec/uav5/joystick/sticks");
+  ASSERT_TRUE(step_until(h, [&] { return mine.matched(); }));
+  EXPECT_FALSE(plain.matched());
+  plain.write(Joystick::good());
+  mine.write(Joystick::good());
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "link_lost") == 0.0; }));
+  EXPECT_EQ(out(h, "samples_ok"), 1.0);
+  EXPECT_EQ(out(h, "writers"), 1.0);
+  std::vector<omniexec_dds_RunEvent> ev;
+  ASSERT_TRUE(step_until(h, [&] {
+    events.take(ev);
+    return !ev.empty();
+  }));
+  EXPECT_EQ(ev[0].kind, omniexec_dds_kEventJoystickResume);
 }
 
 }  // namespace
