@@ -20,6 +20,7 @@
 #include "dds_bridge.hpp"
 #include "support.hpp"
 #include "support/dds_isolation.hpp"
+#include "support/dds_sockets.hpp"
 
 extern char** environ;
 
@@ -219,6 +220,40 @@ TEST(DdsMonitor, HelpListsEveryCommand) {
   Monitor bad({"record", "state"}, dir, "no_out");  // --out is required
   EXPECT_NE(bad.wait(10), 0);
   EXPECT_NE(test::read_file(bad.err).find("--out"), std::string::npos) << test::read_file(bad.err);
+}
+
+// What `omniexec-monitor --help` says it binds is what it binds (docs/dds.md,
+// "What is bound, what is reachable"): with the shipped loopback.xml it
+// sends on loopback only, but Cyclone DDS 0.10 binds its two receive
+// sockets to 0.0.0.0; read from /proc while it runs. And --vehicle-id
+// expands a key to the vehicle's topic (a run with dds.vehicle_id).
+TEST(DdsMonitor, BindsWhatItsHelpSaysAndReadsAVehiclesTopics) {
+  use_loopback();
+  const auto dir = test::temp_dir("dds_monitor_binding");
+  Monitor help({"--help"}, dir, "help_bind");
+  EXPECT_EQ(help.wait(10), 0);
+  const std::string h = test::read_file(help.out);
+  EXPECT_EQ(h.find("Binds to loopback"), std::string::npos) << h;
+  for (const char* c : {"sends on the loopback interface only", "binds its two receive sockets to 0.0.0.0",
+                        "7410 + 250 domain + 2 i", "firewall them", "--vehicle-id"}) {
+    EXPECT_NE(h.find(c), std::string::npos) << c << " not in\n" << h;
+  }
+  const int dom = kDomain + 5;
+  Monitor mon({"echo", "state", "--vehicle-id", "uav9", "--domain", std::to_string(dom), "--count", "3", "--seconds",
+               "30", "--wait", "30"},
+              dir, "echo_vehicle");
+  test::expect_loopback_binding(mon.pid, dom, "omniexec-monitor");
+  const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", dir.string(), "-q",
+                                "--no-plots", "--set", "dds.domain=" + std::to_string(dom), "--set",
+                                "dds.vehicle_id=uav9", "--set", "clock=realtime", "--set",
+                                "realtime.lock_memory=false", "--set", "duration=4", "--set", "expect=[]", "--set",
+                                "dds.topics={state: {rate: 100}}"},
+                               "dds_monitor");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(mon.wait(30), 0) << test::read_file(mon.err);
+  const auto text = test::lines(test::read_file(mon.out));
+  ASSERT_EQ(text.size(), 3u) << test::read_file(mon.out) << test::read_file(mon.err);
+  for (const auto& l : text) EXPECT_EQ(l.rfind("tick ", 0), 0u) << l;
 }
 
 }  // namespace

@@ -5,7 +5,10 @@
 // the run events arrive reliably; publishing changes no byte of log.csv; and
 // the bridge's tick side does not allocate (counting pattern of alloc_test).
 #include <dds/dds.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -23,6 +26,7 @@
 #include "omniexec_signals.h"
 #include "support.hpp"
 #include "support/dds_isolation.hpp"
+#include "support/dds_sockets.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -35,7 +39,7 @@ namespace {
 constexpr int kDomain = 41;  // not 0: keep clear of anything else on this host
 constexpr double kTol = 1e-9;
 
-// Every process in this test (and the child omniexec) binds to loopback.
+// Every process in this test (and the child omniexec) uses loopback.xml.
 void use_loopback() { test::use_isolated_loopback(); }
 
 template <class Sample>
@@ -531,6 +535,156 @@ TEST(DdsBridge, RefusesBadTopics) {
   }
   EXPECT_THROW(load_scenario(scen, {"dds.topics={events: {}}"}), ScenarioError);
   EXPECT_THROW(load_scenario(scen, {"dds.domain=999"}), ScenarioError);
+}
+
+// `omniexec check` makes every load-time check `omniexec run` makes of the
+// dds: section (dds_check(), the bridge constructor's checks without the
+// bridge): each refusal of run is a refusal of check with the same message
+// and exit code 2, and what run accepts check accepts, naming the topics.
+TEST(DdsBridge, CheckRefusesWhatRunRefusesWithTheSameMessage) {
+  use_loopback();
+  const auto dir = test::temp_dir("dds_check_vs_run");
+  const std::string a = (dir / "a.xml").string(), b = (dir / "b.xml").string();
+  for (const auto& f : {a, b}) {
+    std::filesystem::copy_file(test::source_path("core/dds/loopback.xml"), f,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  const std::string broken = test::write_file(dir / "broken.xml", "<CycloneDDS><Domain id=\"any\"><General>");
+  const std::string hover = test::source_path("scenarios/hover_step.yaml");
+  const std::string remote = test::source_path("scenarios/remote_joystick.yaml");
+  const std::string dom = std::to_string(kDomain + 8);
+  std::string many = "dds.topics={";
+  for (int i = 0; i < 65; ++i) many += (i ? ", s" : "s") + std::to_string(i) + ": {signal: state}";
+  many += "}";
+  struct Case {
+    std::string scenario;
+    std::vector<std::string> sets;
+    std::string want;  // in the message
+  };
+  const std::vector<Case> cases = {
+      {hover, {"dds.topics={x: {signal: nosuch}}"}, "dds.topics.x.signal: no signal named 'nosuch' in this run"},
+      {hover, {"dds.topics={state: {rate: 300}}"}, "dds.topics.state.rate: 300.000000 Hz does not divide"},
+      {remote, {"dds.topics={lost: {signal: link_lost}}"}, "signal 'link_lost' is of type scalar, which has no DDS type"},
+      {hover, {many}, "more than 64 DDS topics in one run"},
+      {hover, {"dds.ros2=true", "dds.topics={state: {}, pose: {signal: reference}}"},
+       "dds.ros2: ROS 2 topic 'rt/omniexec/pose' of dds.topics.state is already the mirror of dds.topics.pose"},
+      {remote, {"tasks.joystick.params.config=" + a, "dds.config=" + b},
+       "dds.config: '" + b + "' cannot apply: DDS domain " + dom},
+      {remote, {"tasks.joystick.params.vehicle_id=uav1", "dds.vehicle_id=uav2"},
+       "dds.vehicle_id: 'uav2' differs from the vehicle_id 'uav1' of this run's dds_joystick task on DDS domain " +
+           dom},
+      {hover, {"dds.config=" + broken}, "dds: cannot create a DDS participant on domain " + dom},
+  };
+  auto message = [](const std::string& err, const std::string& want) {
+    for (const auto& l : test::lines(err)) {
+      if (l.rfind("omniexec: ", 0) == 0 && l.find(want) != std::string::npos) return l;
+    }
+    return std::string();
+  };
+  int n = 0;
+  for (const auto& c : cases) {
+    std::vector<std::string> sets = {"--set", "dds.enabled=true", "--set", "dds.domain=" + dom, "--set",
+                                     "tasks.joystick.params.domain=" + dom};
+    if (c.scenario == hover) sets.resize(4);  // hover_step has no joystick task
+    for (const auto& x : c.sets) sets.insert(sets.end(), {"--set", x});
+    std::vector<std::string> run_args = {"run", c.scenario, "--out", (dir / std::to_string(n++)).string(), "-q",
+                                         "--no-plots", "--set", "realtime.lock_memory=false"};
+    run_args.insert(run_args.end(), sets.begin(), sets.end());
+    std::vector<std::string> check_args = {"check", c.scenario};
+    check_args.insert(check_args.end(), sets.begin(), sets.end());
+    const auto run = test::run_cli(run_args, "dds");
+    const auto check = test::run_cli(check_args, "dds");
+    EXPECT_EQ(run.code, 2) << c.want << "\n" << run.out << run.err;
+    EXPECT_EQ(check.code, 2) << c.want << ": check accepted what run refuses\n" << check.out << check.err;
+    const std::string rm = message(run.err, c.want), cm = message(check.err, c.want);
+    EXPECT_FALSE(rm.empty()) << "run: no message with '" << c.want << "' in\n" << run.err;
+    EXPECT_EQ(cm, rm) << "check and run differ";
+    EXPECT_EQ(check.out.find(": valid"), std::string::npos) << check.out;
+  }
+  // Accepted: check says valid and lists what the bridge would publish.
+  const auto ok = test::run_cli({"check", remote, "--set", "dds.domain=" + dom, "--set",
+                                 "tasks.joystick.params.domain=" + dom, "--set",
+                                 "tasks.joystick.params.vehicle_id=uav1", "--set", "dds.ros2=true"},
+                                "dds");
+  EXPECT_EQ(ok.code, 0) << ok.out << ok.err;
+  EXPECT_NE(ok.out.find("dds: domain " + dom + ", vehicle id 'uav1' (the dds_joystick task's)"), std::string::npos)
+      << ok.out;
+  EXPECT_NE(ok.out.find("  dds omniexec/uav1/state <- state at 50 Hz, rt/omniexec/pose, rt/omniexec/twist"),
+            std::string::npos)
+      << ok.out;
+  EXPECT_NE(ok.out.find("  dds omniexec/uav1/events (run events)"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("remote_joystick.yaml: valid"), std::string::npos) << ok.out;
+}
+
+// With dds.vehicle_id the bridge's topics, its run events included, live
+// under omniexec/<id>/ (omniexec/dds_pairing.hpp), and nothing is written
+// under the default names; without it the bridge takes the id of the run's
+// dds_joystick task.
+TEST(DdsBridge, VehicleIdNamesTheTopics) {
+  use_loopback();
+  const int dom = kDomain + 9;
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Reader<omniexec_dds_State> mine(pp, &omniexec_dds_State_desc, "omniexec/uav3/state", false);
+  Reader<omniexec_dds_State> plain(pp, &omniexec_dds_State_desc, "omniexec/state", false);
+  Reader<omniexec_dds_RunEvent> events(pp, &omniexec_dds_RunEvent_desc, "omniexec/uav3/events", true);
+  const auto out = test::temp_dir("dds_vehicle_id");
+  const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", out.string(), "-q",
+                                "--no-plots", "--set", "duration=2", "--set", "expect=[]", "--set",
+                                "dds.domain=" + std::to_string(dom), "--set", "dds.vehicle_id=uav3", "--set",
+                                "dds.wait_for_readers=1", "--set", "dds.topics={state: {rate: 100}}"},
+                               "dds");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_GT(mine.take_all().size(), 100u);
+  EXPECT_EQ(plain.take_all().size(), 0u);
+  EXPECT_EQ(events.take_all().size(), 2u);
+  dds_delete(pp);
+  // The bridge follows the dds_joystick task's id.
+  PluginLoader loader;
+  Scenario sc = load_scenario(test::source_path("scenarios/remote_joystick.yaml"),
+                              {"dds.domain=" + std::to_string(dom + 1),
+                               "tasks.joystick.params.domain=" + std::to_string(dom + 1),
+                               "tasks.joystick.params.vehicle_id=uav4", "tasks.joystick.params.pairing_wait=0"});
+  Executive exec(sc, loader);
+  DdsBridge bridge(exec, sc.dds, sc.file);
+  EXPECT_EQ(bridge.vehicle_id(), "uav4");
+  bool named = false;
+  for (const auto& st : bridge.stats()) named = named || st.topic == "omniexec/uav4/events";
+  EXPECT_TRUE(named);
+  EXPECT_THROW(load_scenario(test::source_path("scenarios/hover_step.yaml"), {"dds.vehicle_id=a/b"}), ScenarioError);
+  EXPECT_THROW(load_scenario(test::source_path("scenarios/hover_step.yaml"), {"dds.vehicle_id=joystick"}),
+               ScenarioError);
+}
+
+// What docs/dds.md ("What is bound, what is reachable") says of the shipped
+// loopback.xml on Cyclone DDS 0.10, read from /proc while a real executive
+// runs: its receive sockets are bound to 0.0.0.0 (7410 + 250 d + 2 i and the
+// next port), its one transmit socket to 127.0.0.1; nothing else.
+TEST(DdsBridge, LoopbackConfigurationBindsWhatTheDocsSay) {
+  use_loopback();
+  const int dom = kDomain + 11;
+  const auto dir = test::temp_dir("dds_binding");
+  std::vector<std::string> args = {test::omniexec_binary(), "run", test::source_path("scenarios/hover_step.yaml"),
+                                   "--out", dir.string(), "-q", "--no-plots", "--set", "clock=realtime",
+                                   "--set", "realtime.lock_memory=false", "--set", "duration=4", "--set",
+                                   "expect=[]", "--set", "dds.enabled=true", "--set",
+                                   "dds.domain=" + std::to_string(dom)};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    std::vector<char*> v;
+    for (auto& a : args) v.push_back(a.data());
+    v.push_back(nullptr);
+    execv(v[0], v.data());
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  test::expect_loopback_binding(pid, dom, "omniexec run (bridge)");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
 }
 
 }  // namespace

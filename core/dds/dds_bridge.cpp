@@ -14,12 +14,14 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <thread>
 
 #include "omniexec/dds_domain.hpp"
+#include "omniexec/dds_pairing.hpp"
 #include "omniexec_signals.h"
 #include "recorder.hpp"
 #include "ros2_topics.hpp"
@@ -166,7 +168,10 @@ struct DdsBridge::Impl {
   // Writer-thread side, one per topic (its size, offset and divisor are its lane's).
   struct Topic {
     std::string name;
+    std::string key;                 // dds.topics key
     std::string signal;
+    const dds_topic_descriptor_t* desc = nullptr;
+    SignalType type{};               // (not for timing)
     bool stamped = false;            // sample ends in seq, stamp_ns (sticks, haptic_feedback)
     std::uint64_t seq = 0;           // writer thread's last seq
     dds_entity_t topic = 0;
@@ -346,13 +351,37 @@ struct DdsBridge::Impl {
   }
 };
 
-DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::string& scenario_file)
-    : impl_(std::make_unique<Impl>()) {
-  const ScopedTimeshare non_realtime;  // the threads created below are not real-time
-  Impl& m = *impl_;
-  const std::string where = config.where.empty() ? scenario_file : config.where;
+namespace {
+
+// What the dds: section resolves to against a run: every load-time check of
+// the section, in one place, for the bridge's constructor and for
+// dds_check() (`omniexec check`). Creates no DDS entity; selects the Cyclone
+// configuration (dds_domain::select sets CYCLONEDDS_URI).
+struct PlannedTopic {
+  std::string name;    // DDS topic name: omniexec/[<vehicle id>/]<key>
+  std::string key;     // dds.topics key
+  std::string signal;  // bus signal or "timing"
+  SignalType type{};   // (not for timing)
+  bool timing = false;
+  const dds_topic_descriptor_t* desc = nullptr;
+  std::int64_t divisor = 1;
+  std::size_t doubles = 3;
+  double rate_hz = 0;
+  std::vector<Ros2TopicName> ros2;  // its ROS 2 mirrors (dds.ros2)
+};
+struct DdsPlan {
+  std::string where;
+  dds_domain::Selection selection;
+  std::string vehicle_id;
+  bool vehicle_followed = false;  // taken from the run's dds_joystick task (dds.vehicle_id empty)
+  std::vector<PlannedTopic> topics;
+};
+
+DdsPlan plan_dds(const Executive& exec, const DdsConfig& config, const std::string& scenario_file) {
+  DdsPlan plan;
+  plan.where = config.where.empty() ? scenario_file : config.where;
   auto fail = [&](const std::string& at, const std::string& key, const std::string& msg) {
-    throw ScenarioError((at.empty() ? where : at) + ": " + key + ": " + msg);
+    throw ScenarioError((at.empty() ? plan.where : at) + ": " + key + ": " + msg);
   };
 
   // Cyclone configuration: dds.config > the configuration the domain already
@@ -361,55 +390,142 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   // process (omniexec/dds_domain.hpp): a dds.config other than the one in
   // force would be ignored, so it is refused.
   const std::string fallback = dds_default_config_path();
-  const dds_domain::Selection sel = dds_domain::select(
-      config.domain, config.config.empty() ? std::string() : "file://" + config.config,
-      fallback.empty() ? std::string() : "file://" + fallback);
-  if (!sel.conflict.empty()) {
+  plan.selection = dds_domain::select(config.domain, config.config.empty() ? std::string() : "file://" + config.config,
+                                      fallback.empty() ? std::string() : "file://" + fallback);
+  if (!plan.selection.conflict.empty()) {
     fail("", "dds.config",
          "'" + config.config + "' cannot apply: DDS domain " + std::to_string(config.domain) +
-             " already runs in this process with CYCLONEDDS_URI=" + sel.conflict +
+             " already runs in this process with CYCLONEDDS_URI=" + plan.selection.conflict +
              " (a dds_joystick task's; Cyclone takes one configuration per domain and process): give both "
              "the same file, or the bridge another dds.domain");
   }
-  if (sel.uri.empty()) fail("", "dds", "the loopback configuration loopback.xml is not installed");
-  uri_ = sel.uri;
+  if (plan.selection.uri.empty()) fail("", "dds", "the loopback configuration loopback.xml is not installed");
+
+  // Vehicle id (omniexec/dds_pairing.hpp): the bridge's topics live under
+  // omniexec/<id>/ with the joystick's and its events; a dds_joystick task of
+  // the run on the same domain runs on one id, which the bridge follows when
+  // dds.vehicle_id is not given, and must equal when it is.
+  plan.vehicle_id = config.vehicle_id;
+  if (!dds_pairing::valid_vehicle_id(plan.vehicle_id)) {
+    fail("", "dds.vehicle_id", "'" + plan.vehicle_id + "' is not a vehicle id: " + dds_pairing::kVehicleIdRule);
+  }
+  std::string task_vehicle;
+  if (dds_pairing::recorded_vehicle(config.domain, task_vehicle) && plan.selection.was_running) {
+    if (plan.vehicle_id.empty()) {
+      plan.vehicle_id = task_vehicle;
+      plan.vehicle_followed = !task_vehicle.empty();
+    } else if (plan.vehicle_id != task_vehicle) {
+      fail("", "dds.vehicle_id",
+           "'" + plan.vehicle_id + "' differs from the vehicle_id '" + task_vehicle +
+               "' of this run's dds_joystick task on DDS domain " + std::to_string(config.domain) +
+               " (its joystick topics and events would live apart from the bridge's): give both the same id, "
+               "or leave dds.vehicle_id out (the bridge then takes the task's)");
+    }
+  }
+  const std::string root = dds_pairing::topic_root(plan.vehicle_id);
 
   const double base = exec.rate_hz();
-  std::size_t width = kRowHeader;
+  Ros2Names ros2_names;
   for (const auto& tc : config.topics) {
-    auto tp = std::make_unique<Impl::Topic>();
-    tp->name = "omniexec/" + tc.name;
-    tp->signal = tc.signal;
-    const double rate = tc.rate_hz > 0 ? tc.rate_hz : base;
-    const double d = base / rate;
-    if (rate > base || std::abs(d - std::round(d)) > 1e-9) {
+    PlannedTopic tp;
+    tp.name = root + tc.name;
+    tp.key = tc.name;
+    tp.signal = tc.signal;
+    tp.rate_hz = tc.rate_hz > 0 ? tc.rate_hz : base;
+    const double d = base / tp.rate_hz;
+    if (tp.rate_hz > base || std::abs(d - std::round(d)) > 1e-9) {
       fail(tc.where, tc.key + ".rate",
-           std::to_string(rate) + " Hz does not divide the base rate " + std::to_string(base) + " Hz");
+           std::to_string(tp.rate_hz) + " Hz does not divide the base rate " + std::to_string(base) + " Hz");
     }
-    const auto divisor = static_cast<std::int64_t>(std::round(d));
-    const double* source = nullptr;
-    std::size_t n = 3;  // timing
-    if (tc.signal != "timing") {
-      SignalType type{};
-      if (!exec.signal_type(tc.signal, type)) {
+    tp.divisor = static_cast<std::int64_t>(std::round(d));
+    if (tc.signal == "timing") {
+      tp.timing = true;
+      tp.desc = &omniexec_dds_Timing_desc;
+    } else {
+      if (!exec.signal_type(tc.signal, tp.type)) {
         if (!tc.required) continue;
         fail(tc.where, tc.key + ".signal", "no signal named '" + tc.signal + "' in this run");
       }
-      if (descriptor_for(type) == nullptr) {
+      tp.desc = descriptor_for(tp.type);
+      if (tp.desc == nullptr) {
         fail(tc.where, tc.key + ".signal",
-             "signal '" + tc.signal + "' is of type " + signal_type_info(type).name +
+             "signal '" + tc.signal + "' is of type " + signal_type_info(tp.type).name +
                  ", which has no DDS type yet (state, reference, wrench, actuator_command, actuator_state, "
                  "sticks, haptic_feedback, servo_lag)");
       }
-      source = exec.signal_data(tc.signal);
-      n = signal_type_info(type).doubles;
-      tp->stamped = stamped(type);
+      tp.doubles = signal_type_info(tp.type).doubles;
+      if (config.ros2.enabled) tp.ros2 = ros2_names.claim(tc.name, tp.type, config.ros2.prefix, plan.where);
     }
-    if (m.topics.size() == kMaxTopics) {
+    if (plan.topics.size() == kMaxTopics) {
       fail(tc.where, tc.key, "more than " + std::to_string(kMaxTopics) + " DDS topics in one run");
     }
+    plan.topics.push_back(std::move(tp));
+  }
+  return plan;
+}
+
+std::string format_rate(double hz) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", hz);
+  return b;
+}
+
+}  // namespace
+
+std::string dds_check(const Executive& exec, const DdsConfig& config, const std::string& scenario_file) {
+  const DdsPlan plan = plan_dds(exec, config, scenario_file);
+  // The Cyclone configuration itself (a malformed file, an interface that
+  // does not exist) shows only when a participant is created on it: create
+  // one and delete it again, as the bridge's constructor would fail.
+  if (!plan.selection.was_running) {
+    const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(config.domain), nullptr, nullptr);
+    if (pp < 0) {
+      throw ScenarioError(plan.where + ": dds: cannot create a DDS participant on domain " +
+                          std::to_string(config.domain) + " (CYCLONEDDS_URI=" + plan.selection.uri +
+                          "): " + dds_strretcode(pp));
+    }
+    dds_delete(pp);
+  }
+  std::string d = "dds: domain " + std::to_string(config.domain) + ", " +
+                  dds_pairing::vehicle_text(plan.vehicle_id) + (plan.vehicle_followed ? " (the dds_joystick task's)" : "") +
+                  ", CYCLONEDDS_URI=" + plan.selection.uri + "\n";
+  for (const auto& tp : plan.topics) {
+    d += "  dds " + tp.name + " <- " + tp.signal + " at " + format_rate(tp.rate_hz) + " Hz";
+    for (const auto& r : tp.ros2) d += ", " + r.topic;
+    d += "\n";
+  }
+  d += "  dds " + dds_pairing::events_topic(plan.vehicle_id) + " (run events)";
+  if (config.ros2.enabled && config.ros2.clock) d += ", rt/clock";
+  d += "\n";
+  return d;
+}
+
+DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::string& scenario_file)
+    : impl_(std::make_unique<Impl>()) {
+  const ScopedTimeshare non_realtime;  // the threads created below are not real-time
+  Impl& m = *impl_;
+  const DdsPlan plan = plan_dds(exec, config, scenario_file);  // every load-time check
+  const std::string& where = plan.where;
+  auto fail = [&](const std::string& key, const std::string& msg) {
+    throw ScenarioError(where + ": " + key + ": " + msg);
+  };
+  uri_ = plan.selection.uri;
+  vehicle_id_ = plan.vehicle_id;
+
+  const double base = exec.rate_hz();
+  std::size_t width = kRowHeader;
+  for (const auto& pt : plan.topics) {
+    auto tp = std::make_unique<Impl::Topic>();
+    tp->name = pt.name;
+    tp->key = pt.key;
+    tp->signal = pt.signal;
+    tp->desc = pt.desc;
+    tp->type = pt.type;
+    tp->stamped = !pt.timing && stamped(pt.type);
+    const double* source = pt.timing ? nullptr : exec.signal_data(pt.signal);
+    const std::size_t n = pt.doubles;
     tp->sample.resize(((4 + n) * sizeof(double) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
-    m.lanes.push_back({source, static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(width - kRowHeader), divisor});
+    m.lanes.push_back({source, static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(width - kRowHeader), pt.divisor});
     width += n;
     m.topics.push_back(std::move(tp));
   }
@@ -423,14 +539,14 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
 
   m.participant = dds_create_participant(static_cast<dds_domainid_t>(config.domain), nullptr, nullptr);
   if (m.participant < 0) {
-    fail("", "dds", std::string("cannot create a DDS participant on domain ") + std::to_string(config.domain) +
-                        " (CYCLONEDDS_URI=" + uri_ + "): " + dds_strretcode(m.participant));
+    fail("dds", std::string("cannot create a DDS participant on domain ") + std::to_string(config.domain) +
+                    " (CYCLONEDDS_URI=" + uri_ + "): " + dds_strretcode(m.participant));
   }
-  dds_domain::record(config.domain, sel);
+  dds_domain::record(config.domain, plan.selection);
   auto check = [&](dds_entity_t e, const std::string& what) {
     if (e < 0) {
       dds_delete(m.participant);
-      fail("", "dds", "cannot create " + what + ": " + dds_strretcode(e));
+      fail("dds", "cannot create " + what + ": " + dds_strretcode(e));
     }
     return e;
   };
@@ -442,14 +558,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   dds_qset_history(data_qos, DDS_HISTORY_KEEP_LAST, 1);
   dds_qset_durability(data_qos, DDS_DURABILITY_VOLATILE);
   for (auto& tp : m.topics) {
-    const dds_topic_descriptor_t* desc =
-        tp->signal == "timing" ? &omniexec_dds_Timing_desc
-                              : descriptor_for([&] {
-                                  SignalType ty{};
-                                  exec.signal_type(tp->signal, ty);
-                                  return ty;
-                                }());
-    tp->topic = check(dds_create_topic(m.participant, desc, tp->name.c_str(), nullptr, nullptr),
+    tp->topic = check(dds_create_topic(m.participant, tp->desc, tp->name.c_str(), nullptr, nullptr),
                       "topic " + tp->name);
     tp->writer = check(dds_create_writer(m.participant, tp->topic, data_qos, nullptr), "writer " + tp->name);
   }
@@ -461,10 +570,7 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
       m.ros2 = std::make_unique<Ros2Topics>(m.participant, config.ros2);
       if (config.ros2.clock) m.ros2->add_clock(where);
       for (auto& tp : m.topics) {
-        SignalType ty{};
-        if (tp->signal != "timing" && exec.signal_type(tp->signal, ty)) {
-          tp->ros2 = m.ros2->add(tp->name.substr(std::strlen("omniexec/")), ty, where);
-        }
+        if (tp->signal != "timing") tp->ros2 = m.ros2->add(tp->key, tp->type, where);
       }
     } catch (...) {
       dds_delete(m.participant);
@@ -478,11 +584,12 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   dds_qset_reliability(ev_qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(ev_qos, DDS_HISTORY_KEEP_LAST, 16);
   dds_qset_durability(ev_qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-  m.events.topic = check(dds_create_topic(m.participant, &omniexec_dds_RunEvent_desc, "omniexec/events",
+  const std::string events_topic = dds_pairing::events_topic(vehicle_id_);
+  m.events.topic = check(dds_create_topic(m.participant, &omniexec_dds_RunEvent_desc, events_topic.c_str(),
                                           nullptr, nullptr),
-                         "topic omniexec/events");
+                         "topic " + events_topic);
   m.events.writer = check(dds_create_writer(m.participant, m.events.topic, ev_qos, nullptr),
-                          "writer omniexec/events");
+                          "writer " + events_topic);
   dds_delete_qos(ev_qos);
   m.events.ring = std::make_unique<RowRing>(5, 64);
 
@@ -581,7 +688,7 @@ std::vector<DdsTopicStats> DdsBridge::stats() const {
     out.push_back({tp.name, tp.signal, m.lanes[i].divisor, m.pushed[i].load(), m.dropped[i].load(), tp.written.load(),
                    tp.errors.load()});
   }
-  out.push_back({"omniexec/events", "events", 1, m.events.pushed.load(), m.events.dropped.load(),
+  out.push_back({dds_pairing::events_topic(vehicle_id_), "events", 1, m.events.pushed.load(), m.events.dropped.load(),
                  m.events.written.load(), m.events.errors.load()});
   if (m.ros2) {
     for (auto& s : m.ros2->stats()) out.push_back(std::move(s));

@@ -7,8 +7,9 @@
 // A writer thread pops the rows and calls dds_write. Decimation per topic:
 // a topic at rate r publishes on ticks k with k % (base / r) == 0.
 //
-// Lifecycle: construct after Executive::start() (configure side: allocates,
-// creates the DDS entities, throws ScenarioError), install with
+// Lifecycle: construct after Executive::start() (configure side: checks the
+// dds: section as dds_check() does, allocates, creates the DDS entities,
+// throws ScenarioError), install with
 // Executive::set_tick_observer(), publish_start(), run, publish_stop(),
 // close() (drains the rings, stops the thread), then uninstall.
 #pragma once
@@ -78,12 +79,27 @@ class DdsBridge final : public TickObserver {
   DdsQueueDelay queue_delay() const;
   /// The CYCLONEDDS_URI the participant was created with ("" = Cyclone's own default).
   const std::string& cyclone_uri() const { return uri_; }
+  /// The vehicle id its topics live under (dds.vehicle_id, or the run's
+  /// dds_joystick task's; "" = the default names omniexec/<key>).
+  const std::string& vehicle_id() const { return vehicle_id_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string uri_;
+  std::string vehicle_id_;
 };
+
+/// Every load-time check the bridge's constructor makes of `config` against
+/// `exec` (topics, signals, rates, types, their number, the ROS 2 mirrors'
+/// names, the vehicle id against the run's dds_joystick task, the Cyclone
+/// configuration the domain can take), without the bridge: for `omniexec
+/// check`. It throws the same ScenarioError as the constructor would. To
+/// check the Cyclone configuration file itself it creates a participant and
+/// deletes it again (unless the domain already runs in this process). Returns
+/// what would be published, one topic a line. Configure side only; `exec`
+/// need not be started.
+std::string dds_check(const Executive& exec, const DdsConfig& config, const std::string& scenario_file);
 
 /// The loopback-only configuration shipped with the bridge (path of
 /// core/dds/loopback.xml in the source tree or the installed copy; "" when

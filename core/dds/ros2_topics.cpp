@@ -118,19 +118,24 @@ void Ros2Topics::write_clock(double t, dds_time_t source) noexcept {
 }
 Ros2Topics::~Ros2Topics() = default;
 
-Ros2Mirror* Ros2Topics::add(const std::string& key, SignalType type, const std::string& where) {
-  const auto names = ros2_topics_for(key, type, config_.prefix);
-  if (names.empty()) return nullptr;
+std::vector<Ros2TopicName> Ros2Names::claim(const std::string& key, SignalType type, const std::string& prefix,
+                                             const std::string& where) {
+  auto names = ros2_topics_for(key, type, prefix);
   for (const auto& n : names) {
-    for (const auto& m : mirrors_) {
-      for (const auto& o : m->outs_) {
-        if (o->name.topic == n.topic) {
-          throw ScenarioError(where + ": dds.ros2: ROS 2 topic '" + n.topic + "' of dds.topics." + key +
-                              " is already the mirror of dds.topics." + m->key_ + "; rename one of them");
-        }
+    for (const auto& [topic, owner] : taken_) {
+      if (topic == n.topic) {
+        throw ScenarioError(where + ": dds.ros2: ROS 2 topic '" + n.topic + "' of dds.topics." + key +
+                            " is already the mirror of dds.topics." + owner + "; rename one of them");
       }
     }
   }
+  for (const auto& n : names) taken_.emplace_back(n.topic, key);
+  return names;
+}
+
+Ros2Mirror* Ros2Topics::add(const std::string& key, SignalType type, const std::string& where) {
+  const auto names = names_.claim(key, type, config_.prefix, where);
+  if (names.empty()) return nullptr;
   dds_qos_t* qos = ros2_default_qos();
   auto mirror = std::make_unique<Ros2Mirror>();
   mirror->type_ = type;

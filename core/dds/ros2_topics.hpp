@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dds_bridge.hpp"
@@ -53,6 +54,23 @@ struct Ros2TopicName {
 /// "rt/omniexec/pose"); empty when the type has no ROS 2 mapping.
 std::vector<Ros2TopicName> ros2_topics_for(const std::string& key, SignalType type,
                                            const std::string& prefix = kRos2DefaultPrefix);
+
+/// The ROS 2 names the mirrors of one bridge take, by the native topic key
+/// that takes each: the one rule against two mirrors sharing a ROS 2 name
+/// (e.g. a reference topic keyed `pose` next to `state`). Used by
+/// Ros2Topics::add() and by the bridge's load-time checks (dds_check(),
+/// `omniexec check`), which need no DDS entity for it.
+class Ros2Names {
+ public:
+  /// Take the names of the mirror of `omniexec/<key>` (signal type `type`,
+  /// ROS name prefix `prefix`) and return them (empty: no mapping). Throws
+  /// ScenarioError (`where` names the scenario place) when one is taken.
+  std::vector<Ros2TopicName> claim(const std::string& key, SignalType type, const std::string& prefix,
+                                   const std::string& where);
+
+ private:
+  std::vector<std::pair<std::string, std::string>> taken_;  // ROS 2 DDS topic name, key
+};
 
 /// Simulated time t (s, >= 0) as builtin_interfaces/Time (sec, nanosec),
 /// rounded to the nearest nanosecond.
@@ -91,6 +109,7 @@ class Ros2Topics {
  private:
   dds_entity_t participant_;
   Ros2Config config_;  // the mirrors' frame ids point into it
+  Ros2Names names_;
   std::vector<std::unique_ptr<Ros2Mirror>> mirrors_;
   dds_entity_t clock_writer_ = 0;  // rt/clock, or 0
   std::atomic<std::uint64_t> clock_rows_{0}, clock_written_{0}, clock_errors_{0};

@@ -776,7 +776,21 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const YAML::Node& dn = r["dds"];
     if (present(dn)) {
       if (!dn.IsMap()) loc.fail(dn, "dds", "expected a map {enabled, domain, topics, config}");
-      check_keys(loc, dn, "dds", {"enabled", "domain", "topics", "config", "wait_for_readers", "wait_timeout", "ros2"});
+      check_keys(loc, dn, "dds",
+                 {"enabled", "domain", "topics", "config", "wait_for_readers", "wait_timeout", "ros2", "vehicle_id"});
+      if (present(dn["vehicle_id"])) {
+        // The vehicle's topics: omniexec/<id>/... (omniexec/dds_pairing.hpp has the same rule).
+        d.vehicle_id = read_string(loc, dn["vehicle_id"], "dds.vehicle_id");
+        bool ok = d.vehicle_id.size() <= 32 && d.vehicle_id != "joystick";
+        for (char c : d.vehicle_id) {
+          ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
+        }
+        if (!ok) {
+          loc.fail(dn["vehicle_id"], "dds.vehicle_id",
+                   "'" + d.vehicle_id + "' is not a vehicle id: 1 to 32 letters, digits or '_' (not 'joystick'), "
+                   "or empty for the default topic names");
+        }
+      }
       if (present(dn["ros2"])) read_ros2(loc, dn["ros2"], d.ros2);
       if (present(dn["wait_for_readers"])) {
         d.wait_for_readers = read_int(loc, dn["wait_for_readers"], "dds.wait_for_readers");

@@ -152,6 +152,7 @@ struct DdsConfig {
   std::int64_t wait_for_readers = 0;  ///< before the first tick, wait for this many readers per topic
   double wait_timeout_s = 10;    ///< ... at most this long (then run anyway, with a warning)
   Ros2Config ros2;               ///< ROS 2 mirrors (rt/omniexec/..., core/dds/ros2_topics.hpp)
+  std::string vehicle_id;        ///< topics under omniexec/<id>/ ("": omniexec/<key>; omniexec/dds_pairing.hpp)
   std::string where;
 };
 

@@ -7,8 +7,11 @@
 //   record TOPIC... --out DIR  received samples to one CSV per topic (complete on SIGINT)
 //   latency TOPIC...           source timestamp -> reception: p50, p99, max per topic
 // TOPIC is the full DDS name ("omniexec/state", "rt/omniexec/pose") or a key
-// ("state" = "omniexec/state"). Binds to loopback through core/dds/loopback.xml
-// unless CYCLONEDDS_URI is set. `omniexec-monitor --help` and `... CMD --help`.
+// ("state" = "omniexec/state", with --vehicle-id V "omniexec/V/state"). Uses
+// core/dds/loopback.xml unless CYCLONEDDS_URI is set: it then sends only on
+// the loopback interface, but Cyclone DDS 0.10 binds its two receive ports to
+// 0.0.0.0 (docs/dds.md, "What is bound"). `omniexec-monitor --help` and
+// `... CMD --help`.
 #include <dds/dds.h>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +31,7 @@
 
 #include "dds_bridge.hpp"
 #include "monitor_types.hpp"
+#include "omniexec/dds_pairing.hpp"
 
 namespace {
 
@@ -42,12 +46,15 @@ struct Options {
   double seconds = -1;   // s: receiving; < 0 = the command's default, 0 = until SIGINT / --count
   long count = -1;       // samples per topic, < 0 unlimited
   std::vector<std::string> topics;
+  std::string vehicle_id;  // a key expands to omniexec/<vehicle_id>/<key>
   std::string out;       // record: directory
   bool quiet = false;
   bool intervals = false;  // latency: also the median over 1 s intervals of p50 and p99 (ddsperf's basis)
 };
 
-std::string full_name(const std::string& t) { return t.find('/') == std::string::npos ? "omniexec/" + t : t; }
+std::string full_name(const std::string& t, const std::string& vehicle_id) {
+  return t.find('/') == std::string::npos ? omniexec::dds_pairing::topic_root(vehicle_id) + t : t;
+}
 
 // Writers seen in discovery: topic name -> type name. Stops early once every
 // name in `want` is present, else after `seconds`.
@@ -148,7 +155,7 @@ int run(const std::string& cmd, Options& o) {
   }
 
   std::vector<std::string> want;
-  for (const auto& t : o.topics) want.push_back(full_name(t));
+  for (const auto& t : o.topics) want.push_back(full_name(t, o.vehicle_id));
   const auto found = discover(pp, o.wait, want);
   if (g_stop) return 130;
   std::vector<std::unique_ptr<Sub>> subs;
@@ -307,7 +314,11 @@ int main(int argc, char** argv) {
   CLI::App app{
       "omniexec-monitor: list, echo, count, record and time omniexec's DDS topics (core/dds/README.md).\n"
       "TOPIC is a full DDS topic name (omniexec/state, rt/omniexec/pose) or an omniexec key (state =\n"
-      "omniexec/state). Binds to loopback (core/dds/loopback.xml) unless CYCLONEDDS_URI is set."};
+      "omniexec/state; with --vehicle-id V: omniexec/V/state).\n"
+      "Without CYCLONEDDS_URI it uses core/dds/loopback.xml: it sends on the loopback interface only and\n"
+      "discovers only this host, but Cyclone DDS 0.10 binds its two receive sockets to 0.0.0.0 (UDP\n"
+      "7410 + 250 domain + 2 i and the next port, i = 0, 1, ... per process on the domain), so they take\n"
+      "packets from any interface: on a networked host firewall them (docs/dds.md, \"What is bound\")."};
   app.footer(
       "Examples:\n"
       "  omniexec-monitor list --domain 0\n"
@@ -321,6 +332,13 @@ int main(int argc, char** argv) {
   auto common = [&](CLI::App* c, bool topics, bool many) {
     c->add_option("--domain", o.domain, "DDS domain id (the scenario's dds.domain)")->default_val(0)->check(
         CLI::Range(0, 230));
+    c->add_option("--vehicle-id", o.vehicle_id,
+                  "the scenario's dds.vehicle_id: a key TOPIC names omniexec/<id>/TOPIC")
+        ->check([](const std::string& v) {
+          return omniexec::dds_pairing::valid_vehicle_id(v)
+                     ? std::string()
+                     : std::string("not a vehicle id: ") + omniexec::dds_pairing::kVehicleIdRule;
+        });
     if (!topics) return;
     c->add_option("topics", o.topics, many ? "topics to read (one or more)" : "topic to read")
         ->required()

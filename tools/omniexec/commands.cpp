@@ -278,7 +278,16 @@ int check(const std::string& file, const std::vector<std::string>& sets) {
     for (const auto& w : s.warnings) std::fprintf(stderr, "omniexec: warning: %s\n", w.c_str());
     Executive exec(s, loader);
     for (const auto& why : exec.swap_refusals()) std::fprintf(stderr, "omniexec: warning: %s\n", why.c_str());
-    std::printf("%s", exec.describe_wiring().c_str());
+    // dds: the checks `run` makes when it creates the bridge (dds_bridge.hpp), same message, exit code 2.
+    std::string dds;
+    if (s.dds.enabled) {
+#if defined(OMNIEXEC_WITH_DDS)
+      dds = dds_check(exec, s.dds, s.file);
+#else
+      throw ScenarioError(s.dds.where + ": dds: this omniexec was built without Cyclone DDS");
+#endif
+    }
+    std::printf("%s%s", exec.describe_wiring().c_str(), dds.c_str());
     std::printf("%s: valid\n", file.c_str());
     return kExitOk;
   } catch (const std::exception& e) {
