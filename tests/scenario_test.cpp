@@ -5,6 +5,7 @@
 
 #include "executive.hpp"
 #include "params.hpp"
+#include "yaml_reader.hpp"
 #include "support.hpp"
 
 namespace omniexec {
@@ -62,20 +63,16 @@ TEST(Scenario, EveryVehicleKeyIsReadAndTheFileIsNotChanged) {
   test::write_file(vehicle, "body:\n  mass: 3.5\n  offset: 7\n");
   static PluginLoader loader;
   auto lib = loader.load("relay");
-  const YAML::Node root = YAML::LoadFile(vehicle.string());
-  Locator vloc(vehicle.string());
-  ParamSources src;
-  src.vehicle = &root;
-  src.vehicle_locator = &vloc;
+  const ConfigNode root = load_config_file(vehicle.string(), "vehicle file");
   for (int round = 0; round < 2; ++round) {
-    const ParamSet p = validate_params(lib->spec(), "relay", YAML::Node(), src);
+    const ParamSet p = validate_params(lib->spec(), "relay", ConfigNode{}, &root);
     EXPECT_DOUBLE_EQ(p.get_double("mass"), 3.5);
     EXPECT_DOUBLE_EQ(p.get_double("offset"), 7.0);
     EXPECT_NE(p.where("offset").find("vehicle_two.yaml:3:11"), std::string::npos) << p.where("offset");
     EXPECT_EQ(p.where("gain"), "default");
   }
-  EXPECT_EQ(root["body"]["mass"].as<double>(), 3.5);
-  EXPECT_EQ(root["body"]["offset"].as<double>(), 7.0);
+  EXPECT_EQ(read_double(root["body"]["mass"]), 3.5);
+  EXPECT_EQ(read_double(root["body"]["offset"]), 7.0);
 }
 
 TEST(Scenario, TasksOutOfNameOrderKeepTheirOwnParameters) {
@@ -89,13 +86,13 @@ TEST(Scenario, TasksOutOfNameOrderKeepTheirOwnParameters) {
   const Scenario s = load_scenario(path, {"tasks.zeta.params.offset=6"});
   ASSERT_EQ(s.tasks.size(), 3u);
   EXPECT_EQ(s.tasks[0].instance, "a");
-  EXPECT_EQ(s.tasks[0].params["gain"].as<double>(), 2);
+  EXPECT_EQ(read_double(s.tasks[0].params["gain"]), 2);
   EXPECT_EQ(s.tasks[1].instance, "beta");
-  EXPECT_EQ(s.tasks[1].params["gain"].as<double>(), 4);
-  EXPECT_FALSE(s.tasks[1].params["offset"].IsDefined());
+  EXPECT_EQ(read_double(s.tasks[1].params["gain"]), 4);
+  EXPECT_FALSE(s.tasks[1].params["offset"].present());
   EXPECT_EQ(s.tasks[2].instance, "zeta");
-  EXPECT_EQ(s.tasks[2].params["gain"].as<double>(), 3);
-  EXPECT_EQ(s.tasks[2].params["offset"].as<double>(), 6);
+  EXPECT_EQ(read_double(s.tasks[2].params["gain"]), 3);
+  EXPECT_EQ(read_double(s.tasks[2].params["offset"]), 6);
 }
 
 TEST(Scenario, YamlSyntaxErrorNamesLine) {
@@ -184,7 +181,7 @@ TEST(Scenario, SetOverridesAnyValueAndIsNamedInErrors) {
   EXPECT_DOUBLE_EQ(s.duration, 0.02);
   EXPECT_EQ(s.seed, 9u);
   ASSERT_EQ(s.tasks.size(), 1u);
-  EXPECT_EQ(s.tasks[0].params["offset"].as<double>(), 7);
+  EXPECT_EQ(read_double(s.tasks[0].params["offset"]), 7);
   std::string err = error_of("set2", kBase, {"tasks.a.params.offset=700"});
   EXPECT_NE(err.find("--set tasks.a.params.offset=700: tasks.a.params.offset: 700 is outside"),
             std::string::npos) << err;
@@ -202,7 +199,7 @@ TEST(Scenario, SetPlantPluginWorksWithShorthand) {
   const std::string path = file_with("shorthand", text);
   Scenario s = load_scenario(path, {"plant.params.x0=4"});
   EXPECT_EQ(s.plant.plugin, "integrator");
-  EXPECT_EQ(s.plant.params["x0"].as<double>(), 4);
+  EXPECT_EQ(read_double(s.plant.params["x0"]), 4);
   Scenario s2 = load_scenario(path, {"plant.plugin=source"});
   EXPECT_EQ(s2.plant.plugin, "source");
 }

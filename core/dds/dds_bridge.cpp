@@ -532,8 +532,8 @@ DdsBridge::DdsBridge(const Executive& exec, const DdsConfig& config, const std::
   const std::size_t rows = std::max<std::size_t>(64, std::min(kRingRows, kRingBytes / (width * sizeof(double))));
   m.ring = std::make_unique<RowRing>(width, rows);
   m.row.resize(width);
-  if (exec.scenario().clock != "sim") {
-    const double scale = exec.scenario().clock == "scaled" ? exec.scenario().realtime.scale : 1.0;
+  if (exec.scenario().clock != ClockKind::kSim) {
+    const double scale = exec.scenario().clock == ClockKind::kScaled ? exec.scenario().realtime.scale : 1.0;
     m.wall_period_ns = static_cast<std::int64_t>(std::llround(1e9 / base / scale));
   }
 

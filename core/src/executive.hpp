@@ -1,7 +1,8 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 //
-// The executive: builds a run from a scenario (loads plugins, validates
-// parameters, wires signals, orders tasks, configures), then ticks it.
+// The executive: builds a run from a scenario (the layers below: the signal
+// graph, the timeline, the measurements, the log layout; docs/architecture.md),
+// then starts, ticks, runs and finishes it.
 //
 // One base tick k at t_k = k / rate (see docs/timing.md):
 //   1. timeline events due at t_k are applied (scenario signals, parameters);
@@ -26,66 +27,10 @@
 #include "clock.hpp"
 #include "loader.hpp"
 #include "scenario.hpp"
+#include "summary.hpp"
 #include "timing.hpp"
 
 namespace omniexec {
-
-struct TimingReport {
-  std::string name;
-  std::string plugin;
-  double rate_hz = 0;
-  Histogram histogram;
-};
-
-struct ExpectationResult {
-  ExpectationConfig config;
-  double measured = 0;
-  std::int64_t samples = 0;
-  bool pass = false;
-};
-
-struct SwapReport {
-  std::string task;
-  std::string plugin;
-  double at = 0;          ///< s
-  bool done = false;      ///< the plugin took over
-  std::string refused;    ///< why not ("" when done or the run ended first)
-};
-
-struct RunSummary {
-  bool ok = false;
-  bool interrupted = false;
-  int signal = 0;
-  std::string error;  ///< why the run failed ("" when it did not)
-  /// Outputs that could not be written after the run (tables, plots, the
-  /// summary, the report): one line each, "<path>: <reason>". Any makes ok
-  /// false. Filled by the program that writes them (the CLI).
-  std::vector<std::string> output_errors;
-  std::int64_t ticks = 0;
-  double sim_time_s = 0;
-  double wall_time_s = 0;
-  std::int64_t deadline_misses = 0;   ///< paced clocks: ticks that ended after the next release
-  std::int64_t skipped_releases = 0;  ///< releases skipped after misses (the phase is kept)
-  std::string clock;                  ///< the clock that ran
-  bool paced = false;
-  RealtimeReport realtime;            ///< paced clocks: what the system granted
-  std::uint64_t log_rows = 0;
-  std::uint64_t log_rows_dropped = 0;
-  /// operator new calls inside tick() on the tick thread: from the heap (a
-  /// real-time path should show 0), and served by scratch arenas
-  /// (omniexec/scratch.hpp). Counted by libomniexec's operator new; zero in
-  /// a program that replaces operator new itself. malloc() is not seen.
-  std::uint64_t tick_heap_allocations = 0;
-  std::uint64_t tick_scratch_allocations = 0;
-  std::int64_t param_events_refused = 0;
-  std::vector<SwapReport> swaps;  ///< timeline swap events, in scenario order  ///< timeline param events whose set_param() said no
-  std::string log_path;
-  std::vector<ExpectationResult> expectations;
-  std::vector<ExpectationResult> metrics;
-  /// Tasks in execution order, then "plant", "tick" and, for paced
-  /// clocks, "wakeup" (wake-up latency).
-  std::vector<TimingReport> timing;
-};
 
 /// What a TickObserver sees at the end of each tick (after the log row, before
 /// the plant advances). Wall-clock values never feed back into the run.
@@ -174,15 +119,7 @@ class Executive {
 
  private:
   struct Impl;
-  static double timing_value(const Impl& m, const ExpectationConfig& e);
   std::unique_ptr<Impl> impl_;
 };
-
-/// summary.json text for a finished run (one key per line). In simulated
-/// time every wall-clock dependent value has a key ending in "_ns", or is
-/// "wall_time_s" or "realtime_factor", so runs can be compared with those
-/// lines removed; with a paced clock the deadline and real-time fields and
-/// timing expectations' measured values depend on the machine too.
-std::string summary_json(const Scenario& scenario, const RunSummary& summary);
 
 }  // namespace omniexec

@@ -5,7 +5,9 @@
 #include "loader.hpp"
 #include "omniexec/testing.hpp"
 #include "params.hpp"
+#include "omniexec/format.hpp"
 #include "port_table.hpp"
+#include "yaml_reader.hpp"
 
 namespace omniexec::testing {
 
@@ -21,8 +23,7 @@ struct PluginHarness::Impl {
   ConfigContext ctx;
   std::int64_t divisor = 1;
   std::int64_t tick = 0;
-  YAML::Node vehicle;
-  Locator vehicle_locator;
+  ConfigNode vehicle;
 };
 
 PluginHarness::PluginHarness(std::string plugin, std::string params_yaml, HarnessOptions options)
@@ -34,28 +35,10 @@ PluginHarness::PluginHarness(std::string plugin, std::string params_yaml, Harnes
   } catch (const LoadError& e) {
     throw ConfigError(e.what());
   }
-  YAML::Node params;
   try {
-    params = YAML::Load(params_yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("params YAML: " + e.msg);
-  }
-  Locator loc("params");
-  ParamSources src;
-  src.scenario = &loc;
-  src.key = "params";
-  if (!m.options.vehicle_file.empty()) {
-    try {
-      m.vehicle = YAML::LoadFile(m.options.vehicle_file);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(m.options.vehicle_file + ": " + e.msg);
-    }
-    m.vehicle_locator = Locator(m.options.vehicle_file);
-    src.vehicle = &m.vehicle;
-    src.vehicle_locator = &m.vehicle_locator;
-  }
-  try {
-    m.params = validate_params(m.lib->spec(), plugin, params, src);
+    const ConfigNode params = parse_config_text(params_yaml, "params", "params");
+    if (!m.options.vehicle_file.empty()) m.vehicle = load_config_file(m.options.vehicle_file, "vehicle file");
+    m.params = validate_params(m.lib->spec(), plugin, params, &m.vehicle);
   } catch (const ScenarioError& e) {
     throw ConfigError(e.what());
   }

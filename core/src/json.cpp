@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "yaml_util.hpp"
+#include "omniexec/format.hpp"
 
 namespace omniexec {
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "omniexec/format.hpp"
+
 namespace omniexec {
 
 const ParamValue* ParamSet::find(std::string_view name) const {
@@ -48,118 +50,96 @@ std::string range_text(const ParamSpec& spec) {
 
 namespace {
 
-const YAML::Node* find_vehicle_key(const YAML::Node& root, const std::string& dotted,
-                                   YAML::Node& holder) {
-  // Node::reset rebinds a handle; assignment would overwrite the node it
-  // refers to (and so corrupt the vehicle file's tree).
-  YAML::Node cur;
-  cur.reset(root);
+// The value at a dotted key path ("rotor.k_f") of the vehicle file, or nullptr.
+const ConfigNode* find_vehicle_key(const ConfigNode& root, const std::string& dotted) {
+  const ConfigNode* cur = &root;
   std::size_t start = 0;
   while (start <= dotted.size()) {
     std::size_t end = dotted.find('.', start);
     if (end == std::string::npos) end = dotted.size();
-    const std::string part = dotted.substr(start, end - start);
-    if (!cur.IsMap()) return nullptr;
-    YAML::Node next = cur[part];
-    if (!next.IsDefined()) return nullptr;
-    cur.reset(next);
+    const ConfigNode::Entry* e = cur->find(std::string_view(dotted).substr(start, end - start));
+    if (e == nullptr) return nullptr;
+    cur = &e->value;
     start = end + 1;
   }
-  holder.reset(cur);
-  return &holder;
+  return cur;
 }
 
-void check_range(const Locator& loc, const YAML::Node& node, const std::string& key,
-                 const ParamSpec& spec, const std::string& plugin, double v) {
+void check_range(const ConfigNode& node, const ParamSpec& spec, const std::string& plugin, double v) {
   if (v < spec.min || v > spec.max || std::isnan(v)) {
-    loc.fail(node, key,
-             format_double(v) + " is outside " + range_text(spec) + " (parameter '" + spec.name +
-                 "' of plugin " + plugin + ", unit " + spec.unit + ")");
+    node.fail(format_double(v) + " is outside " + range_text(spec) + " (parameter '" + spec.name + "' of plugin " +
+              plugin + ", unit " + spec.unit + ")");
   }
 }
 
-ParamValue read_value(const Locator& loc, const YAML::Node& node, const std::string& key,
-                      const ParamSpec& spec, const std::string& plugin) {
+ParamValue read_value(const ConfigNode& node, const ParamSpec& spec, const std::string& plugin) {
   ParamValue v;
   v.type = spec.type;
   v.spec = &spec;
-  v.where = loc.at(node, key);
+  v.where = node.src.where;
   switch (spec.type) {
     case ParamType::Double:
-      v.numbers = {read_double(loc, node, key)};
+      v.numbers = {read_double(node)};
       break;
     case ParamType::Int:
-      v.numbers = {static_cast<double>(read_int(loc, node, key))};
+      v.numbers = {static_cast<double>(read_int(node))};
       break;
     case ParamType::Bool:
-      v.numbers = {read_bool(loc, node, key) ? 1.0 : 0.0};
+      v.numbers = {read_bool(node) ? 1.0 : 0.0};
       return v;
     case ParamType::String:
-      v.text = read_string(loc, node, key);
+      v.text = read_string(node);
       return v;
     case ParamType::DoubleArray:
-      v.numbers = read_doubles(loc, node, key);
+      v.numbers = read_doubles(node);
       if (spec.size != 0 && v.numbers.size() != spec.size) {
-        loc.fail(node, key,
-                 "expected " + std::to_string(spec.size) + " numbers, got " +
-                     std::to_string(v.numbers.size()) + " (parameter '" + spec.name +
-                     "' of plugin " + plugin + ")");
+        node.fail("expected " + std::to_string(spec.size) + " numbers, got " + std::to_string(v.numbers.size()) +
+                  " (parameter '" + spec.name + "' of plugin " + plugin + ")");
       }
       break;
   }
   for (std::size_t i = 0; i < v.numbers.size(); ++i) {
-    check_range(loc, spec.type == ParamType::DoubleArray && node.IsSequence() ? node[i] : node,
-                spec.type == ParamType::DoubleArray ? key + "[" + std::to_string(i) + "]" : key,
-                spec, plugin, v.numbers[i]);
+    check_range(spec.type == ParamType::DoubleArray ? node.items[i] : node, spec, plugin, v.numbers[i]);
   }
   return v;
 }
 
 }  // namespace
 
-ParamSet validate_params(const PluginSpec& spec, const std::string& plugin,
-                         const YAML::Node& params, const ParamSources& sources) {
-  static const Locator kNoLocator;
-  const Locator& loc = sources.scenario ? *sources.scenario : kNoLocator;
+ParamSet validate_params(const PluginSpec& spec, const std::string& plugin, const ConfigNode& params,
+                         const ConfigNode* vehicle) {
   ParamSet out;
-  if (params.IsDefined() && !params.IsNull()) {
-    if (!params.IsMap()) loc.fail(params, sources.key, "expected a map of parameter values");
-    for (const auto& kv : params) {
-      const std::string name = read_key(loc, kv.first, sources.key);
+  if (params.present()) {
+    if (!params.is_map()) params.fail("expected a map of parameter values");
+    for (const auto& e : params.entries) {
       const ParamSpec* ps = nullptr;
       for (const auto& p : spec.params()) {
-        if (p.name == name) ps = &p;
+        if (p.name == e.key) ps = &p;
       }
-      const std::string key = join_key(sources.key, name);
       if (ps == nullptr) {
         std::string list;
         for (const auto& p : spec.params()) list += (list.empty() ? "" : ", ") + p.name;
-        loc.fail(kv.first, key,
-                 "plugin " + plugin + " has no parameter '" + name + "' (it has: " +
-                     (list.empty() ? std::string("none") : list) + ")");
+        e.key_src.fail("plugin " + plugin + " has no parameter '" + e.key + "' (it has: " +
+                       (list.empty() ? std::string("none") : list) + ")");
       }
-      out.values()[name] = read_value(loc, kv.second, key, *ps, plugin);
+      out.values()[e.key] = read_value(e.value, *ps, plugin);
     }
   }
   for (const auto& p : spec.params()) {
     if (out.find(p.name)) continue;
-    if (!p.vehicle_key.empty() && sources.vehicle != nullptr && sources.vehicle->IsDefined()) {
-      YAML::Node holder;
-      if (const YAML::Node* vn = find_vehicle_key(*sources.vehicle, p.vehicle_key, holder)) {
-        const Locator& vloc = sources.vehicle_locator ? *sources.vehicle_locator : kNoLocator;
-        ParamValue v = read_value(vloc, *vn, p.vehicle_key, p, plugin);
-        v.where = "vehicle " + vloc.at(*vn, p.vehicle_key);
+    if (!p.vehicle_key.empty() && vehicle != nullptr && vehicle->present()) {
+      if (const ConfigNode* vn = find_vehicle_key(*vehicle, p.vehicle_key)) {
+        ParamValue v = read_value(*vn, p, plugin);
+        v.where = "vehicle " + vn->src.where;
         out.values()[p.name] = std::move(v);
         continue;
       }
     }
     if (!p.has_default) {
-      std::string hint = p.vehicle_key.empty()
-                             ? std::string()
-                             : " or as '" + p.vehicle_key + "' in the vehicle file";
-      loc.fail(params, join_key(sources.key, p.name),
-               "plugin " + plugin + " requires parameter '" + p.name + "' (" + to_string(p.type) +
-                   ", unit " + p.unit + ")" + ": give it in the scenario" + hint);
+      const std::string hint =
+          p.vehicle_key.empty() ? std::string() : " or as '" + p.vehicle_key + "' in the vehicle file";
+      params.fail_at(p.name, "plugin " + plugin + " requires parameter '" + p.name + "' (" + to_string(p.type) +
+                                 ", unit " + p.unit + ")" + ": give it in the scenario" + hint);
     }
     ParamValue v;
     v.type = p.type;

@@ -5,8 +5,8 @@
 #include <map>
 #include <string>
 
+#include "config_node.hpp"
 #include "omniexec/plugin.hpp"
-#include "yaml_util.hpp"
 
 namespace omniexec {
 
@@ -36,20 +36,15 @@ class ParamSet final : public Params {
   std::map<std::string, ParamValue, std::less<>> values_;
 };
 
-/// Where the values come from.
-struct ParamSources {
-  const Locator* scenario = nullptr;  ///< locations in the scenario
-  std::string key;                    ///< key path of the params map, e.g. "tasks.controller.params"
-  const YAML::Node* vehicle = nullptr;    ///< vehicle file root (may be null)
-  const Locator* vehicle_locator = nullptr;
-};
-
-/// Check `params` (a YAML map, may be undefined/null) against `spec` of
-/// plugin `plugin`: unknown names, types, sizes, ranges, required values.
-/// Missing values come from the vehicle file (ParamSpec::vehicle_key), then
-/// from the declared default. Throws ScenarioError naming file:line and key.
-ParamSet validate_params(const PluginSpec& spec, const std::string& plugin,
-                         const YAML::Node& params, const ParamSources& sources);
+/// Check `params` (the scenario's map of values for this plugin; a null node
+/// when it gives none) against `spec` of plugin `plugin`: unknown names,
+/// types, sizes, ranges, required values. Missing values come from the
+/// vehicle file's tree `vehicle` (ParamSpec::vehicle_key; nullptr or a null
+/// node: no vehicle file), then from the declared default. Throws
+/// ScenarioError naming file:line and key (of the scenario or the vehicle
+/// file, whichever gave the bad value).
+ParamSet validate_params(const PluginSpec& spec, const std::string& plugin, const ConfigNode& params,
+                         const ConfigNode* vehicle);
 
 /// Check one run-time value for a tunable parameter. Returns "" when fine,
 /// else the reason.

@@ -1,32 +1,41 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
-// Scenario files: parsing, --set overrides and structural checks. The format
-// is documented in docs/scenarios.md. Non-real-time.
+// The scenario as plain typed data: what load_scenario() makes of a scenario
+// file and its --set overrides, after every structural check. Each value
+// that a later check may refuse carries its Source (file:line:column or the
+// override, and its key path), so the executive reports errors at the right
+// place without knowing YAML. The format is documented in docs/scenarios.md.
+// Non-real-time.
 #pragma once
-
-#include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "config_node.hpp"
 #include "omniexec/signals.hpp"
-#include "yaml_util.hpp"
 
 namespace omniexec {
+
+/// A value and where it was given.
+template <class T>
+struct Located {
+  T value{};
+  Source src;
+};
 
 struct PluginConfig {
   std::string instance;  ///< "plant" or the task's name
   std::string plugin;
   double rate_hz = 0;    ///< tasks: own rate; plant: base rate
-  YAML::Node params;
-  std::string params_key;                     ///< e.g. "tasks.controller.params"
-  std::map<std::string, std::string> remap;   ///< port -> signal
+  ConfigNode params;     ///< the `params` map as written (null when none); its key e.g. "tasks.controller.params"
+  std::map<std::string, Located<std::string>> remap;  ///< port -> signal
   /// Input ports that read the previous tick's value of their signal (a unit
   /// delay): they do not order the tasks, so they may close a loop.
-  std::vector<std::string> delayed;
-  YAML::Node node;                            ///< for locations
-  std::string key;                            ///< e.g. "tasks.controller"
+  std::vector<Located<std::string>> delayed;
+  Source src;         ///< the entry, e.g. "tasks.controller"
+  Source plugin_src;  ///< its plugin name
+  Source rate_src;    ///< its rate
 };
 
 /// A value for part of a signal: field `field`, components [first, first+n).
@@ -34,15 +43,15 @@ struct FieldAssignment {
   std::string signal;
   std::string field;
   int first = 0;
-  std::vector<double> values;
-  std::string where;
+  std::vector<double> values;  ///< finite
+  Source src;
 };
 
 struct SignalDecl {
   std::string name;
   SignalType type;
   std::vector<FieldAssignment> init;
-  std::string where;
+  Source src;
 };
 
 struct TimelineEvent {
@@ -55,9 +64,20 @@ struct TimelineEvent {
   std::size_t swap = 0; ///< kSwap: index into Scenario::swaps
   std::string param;
   double value = 0;
-  std::string where;
-  std::string key;      ///< e.g. "timeline[2]"
+  Source src;           ///< the event, e.g. "timeline[2]"
+  Source param_src;     ///< kParam: its `param` map
 };
+
+/// The statistic an expectation or metric takes of its samples.
+enum class Stat : std::uint8_t {
+  kFinal, kMax, kMin, kMean, kRms, kMaxAbs, kSettlingTime,   // of an expression, over a window
+  kP50, kP99, kP999, kTimingMax, kTimingMean, kCount,         // of a timing histogram or counter
+};
+/// The name a scenario uses ("final", ..., "p99.9", "max", "count").
+const char* to_string(Stat stat) noexcept;
+
+/// What a timing expectation reads from the run's accounting.
+enum class TimingSource : std::uint8_t { kNone, kWakeup, kTick, kPlant, kTask, kDeadlineMisses, kSkippedReleases };
 
 struct ExpectationConfig {
   std::string name;
@@ -67,21 +87,23 @@ struct ExpectationConfig {
   /// run from the timing accounting (stat p50|p99|p99.9|max|mean|count;
   /// durations in s).
   std::string timing;
-  std::string stat = "final";  ///< final|max|min|mean|rms|max_abs|settling_time
+  TimingSource timing_source = TimingSource::kNone;  ///< kTask: the task named `timing`
+  Stat stat = Stat::kFinal;
   double band = 0;     ///< settling_time only: |value| <= band is settled (metric units)
   double t0 = 0;
   double t1 = 0;       ///< window, s; default the whole run
   enum class Bound { kNone, kBelow, kAbove } bound = Bound::kNone;
   double limit = 0;
-  std::string where;
-  std::string key;
+  Source src;          ///< the entry, e.g. "expect[2]"
+  Source metric_src;   ///< its metric (or timing)
 };
 
 struct RecordConfig {
   double rate_hz = 0;  ///< 0 = base rate
-  std::vector<std::string> signals;  ///< empty = all
+  std::vector<Located<std::string>> signals;  ///< empty = all
   bool enabled = true;
-  std::string where;
+  Source src;
+  Source rate_src;
 };
 
 /// A named expression evaluated every tick and recorded as the log column
@@ -90,7 +112,7 @@ struct DerivedConfig {
   std::string name;
   std::string expr;
   std::string unit = "-";
-  std::string key;
+  Source src;
 };
 
 /// A table of metric (or expectation) values written after the run as
@@ -103,7 +125,7 @@ struct TableConfig {
   std::vector<std::string> columns;
   std::string cell;
   std::string format = "%.4g";
-  std::string key;
+  Source src;
 };
 
 /// A plot of log columns against t written after the run as
@@ -113,13 +135,14 @@ struct PlotConfig {
     std::string column;  ///< log column name without the unit, e.g. state.p_WB.x
     std::string style = "solid";  ///< solid | dotted | dashed | points
     std::string label;
+    Source column_src;
   };
   std::string name;
   std::string title;
   std::string ylabel;
   double t0 = 0, t1 = 0;  ///< window [s]; t1 = 0: the whole run
   std::vector<Series> series;
-  std::string key;
+  Source src;
 };
 
 /// One DDS topic: `dds.topics.<name>: {signal: <bus signal>, rate: Hz}`.
@@ -156,13 +179,18 @@ struct DdsConfig {
   std::string where;
 };
 
+/// The clock a run goes by (docs/timing.md, "The clocks").
+enum class ClockKind : std::uint8_t { kSim, kRealtime, kScaled };
+/// "sim", "realtime" or "scaled".
+const char* to_string(ClockKind clock) noexcept;
+
 struct RealtimeConfig {
   int priority = 80;          ///< SCHED_FIFO priority, 1..99
   int cpu = -1;               ///< CPU to pin the tick thread to, -1 none
   bool lock_memory = true;
   double prefault_heap_mb = 32;
   double scale = 1.0;         ///< clock: scaled only
-  std::string overrun = "skip";  ///< skip | abort
+  enum class Overrun : std::uint8_t { kSkip, kAbort } overrun = Overrun::kSkip;
   std::int64_t abort_after = 10; ///< overrun abort: consecutive misses that end the run
 };
 
@@ -173,21 +201,18 @@ struct Scenario {
   double duration = 0;   ///< s
   std::uint64_t seed = 0;
   double rate_hz = 1000;
-  std::string clock = "sim";  ///< sim | realtime | scaled
+  ClockKind clock = ClockKind::kSim;
   bool require_realtime = false;
   RealtimeConfig realtime;
   std::string vehicle_file;  ///< resolved path or ""
-  YAML::Node vehicle;        ///< vehicle file root
-  Locator vehicle_locator;
+  ConfigNode vehicle;        ///< the vehicle file (null when none); its messages say what chose it
   State initial_state{};
   PluginConfig plant;
   std::vector<PluginConfig> tasks;  ///< sorted by name
+  Source tasks_src;                 ///< the `tasks` section
   std::vector<SignalDecl> signals;
   std::vector<TimelineEvent> timeline;  ///< sorted by time, stable
-  /// The replacement plugins of `swap` timeline events (kept apart from the
-  /// sorted timeline: PluginConfig holds YAML::Node handles, which must not
-  /// be assigned over).
-  std::vector<PluginConfig> swaps;
+  std::vector<PluginConfig> swaps;      ///< the replacement plugins of `swap` events
   std::vector<ExpectationConfig> expectations;
   std::vector<ExpectationConfig> metrics;
   RecordConfig record;
@@ -195,8 +220,6 @@ struct Scenario {
   std::vector<DerivedConfig> derived;
   std::vector<TableConfig> tables;
   std::vector<PlotConfig> plots;
-  Locator locator;
-  YAML::Node root;
   /// Things that are allowed but probably not meant (events after the end,
   /// windows cut by the end); the CLI prints them.
   std::vector<std::string> warnings;
@@ -205,13 +228,6 @@ struct Scenario {
 /// Parse `path` with `overrides` ("key.path=value", value parsed as YAML)
 /// applied. Throws ScenarioError "file:line:col: key: message".
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
-
-/// Parse a field assignment key "signal.field" or "signal.field.x" or
-/// "signal.field[2]" against a signal of `type`; `value` is a number, a list,
-/// or for a 4-element quaternion field {rpy: [roll, pitch, yaw]}.
-FieldAssignment parse_assignment(const Locator& loc, const std::string& signal,
-                                 SignalType type, const std::string& field_key,
-                                 const YAML::Node& value, const std::string& key);
 
 /// A name that can be a file or folder name on its own (a scenario's or a
 /// sweep's name becomes out/<name>): 1 to 64 of [A-Za-z0-9_.-], not starting

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "omniexec/format.hpp"
 #include "executive.hpp"
 #include "html_report.hpp"
 #include "loader.hpp"
@@ -73,7 +75,7 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
   if (!r.expectations.empty()) std::printf("  expectations:\n");
   for (const auto& e : r.expectations) {
     std::printf("    [%s] %s: %s %s = %s, %s %s\n", e.pass ? "pass" : "FAIL",
-                e.config.name.c_str(), e.config.stat.c_str(),
+                e.config.name.c_str(), to_string(e.config.stat),
                 e.config.timing.empty() ? e.config.metric.c_str() : ("timing " + e.config.timing).c_str(),
                 format_double(e.measured).c_str(),
                 e.config.bound == ExpectationConfig::Bound::kBelow ? "below" : "above",
@@ -81,7 +83,7 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
   }
   if (!r.metrics.empty()) std::printf("  metrics:\n");
   for (const auto& e : r.metrics) {
-    std::printf("    %s: %s = %s\n", e.config.name.c_str(), e.config.stat.c_str(),
+    std::printf("    %s: %s = %s\n", e.config.name.c_str(), to_string(e.config.stat),
                 format_double(e.measured).c_str());
   }
   std::printf("  time per call [ns]:  %s %10s %10s %10s %10s %10s\n",

@@ -38,6 +38,7 @@
 #include "omniexec/testing.hpp"
 #include "omniquad/vehicle.hpp"
 #include "params.hpp"
+#include "yaml_reader.hpp"
 
 namespace omniexec::cli {
 namespace fs = std::filesystem;
@@ -286,26 +287,13 @@ int envelope(const EnvelopeArgs& args) {
   omniquad::VehicleParams vehicle;
   std::unique_ptr<Envelope> env;
   try {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(args.vehicle);
-    } catch (const YAML::BadFile&) {
-      throw ConfigError("cannot open vehicle file '" + args.vehicle + "'");
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(args.vehicle + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": " + e.msg);
-    }
-    if (!root.IsMap()) throw ConfigError(args.vehicle + ":1:1: a vehicle file is a YAML map");
+    const ConfigNode root = load_config_file(args.vehicle, "vehicle file");
+    if (!root.is_map()) throw ConfigError(args.vehicle + ":1:1: a vehicle file is a YAML map");
     PluginSpec spec;
     omniquad::declare_vehicle_params(spec, omniquad::kAll);
-    const Locator loc("--params");
-    const Locator vloc(args.vehicle);
-    ParamSources src;
-    src.scenario = &loc;
-    src.key = "params";
-    src.vehicle = &root;
-    src.vehicle_locator = &vloc;
-    const ParamSet ps = validate_params(spec, "envelope", YAML::Node(), src);
+    ConfigNode no_params;
+    no_params.src = Source{"--params", "params", ""};
+    const ParamSet ps = validate_params(spec, "envelope", no_params, &root);
     vehicle = omniquad::read_vehicle_params(ps, omniquad::kAll);
     env = std::make_unique<Envelope>(args, vehicle);
   } catch (const std::exception& e) {

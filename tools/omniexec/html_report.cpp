@@ -129,7 +129,7 @@ bool write_html_report(const Scenario& s, const RunSummary& r, const fs::path& o
     for (const auto& e : r.expectations) {
       const auto& c = e.config;
       o << "<tr class=\"" << (e.pass ? "pass" : "fail") << "\"><td>" << html(c.name) << "</td><td><code>"
-        << html(c.timing.empty() ? c.metric : "timing " + c.timing) << "</code></td><td>" << html(c.stat)
+        << html(c.timing.empty() ? c.metric : "timing " + c.timing) << "</code></td><td>" << html(to_string(c.stat))
         << "</td><td>" << num(e.measured) << "</td><td>"
         << (c.bound == ExpectationConfig::Bound::kBelow ? "below" : c.bound == ExpectationConfig::Bound::kAbove ? "above" : "-")
         << "</td><td>" << num(c.limit) << "</td><td>" << (e.pass ? "pass" : "FAIL") << "</td></tr>\n";
@@ -140,7 +140,7 @@ bool write_html_report(const Scenario& s, const RunSummary& r, const fs::path& o
     o << "<h2>Metrics</h2>\n<table><tr><th>name</th><th>metric</th><th>stat</th><th>value</th></tr>\n";
     for (const auto& e : r.metrics) {
       o << "<tr><td>" << html(e.config.name) << "</td><td><code>" << html(e.config.metric) << "</code></td><td>"
-        << html(e.config.stat) << "</td><td>" << num(e.measured) << "</td></tr>\n";
+        << html(to_string(e.config.stat)) << "</td><td>" << num(e.measured) << "</td></tr>\n";
     }
     o << "</table>\n";
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "omniexec/format.hpp"
 #include "executive.hpp"
 #include "gnuplot.hpp"
 

@@ -37,9 +37,10 @@
 #include <thread>
 #include <vector>
 
+#include "omniexec/format.hpp"
 #include "commands.hpp"
 #include "scenario.hpp"   // file_name_ok
-#include "yaml_util.hpp"  // format_double, load_yaml_file
+#include "yaml_reader.hpp"  // read_config_text
 
 namespace omniexec::cli {
 namespace fs = std::filesystem;
@@ -216,7 +217,13 @@ int sweep(const SweepArgs& args) {
   std::vector<std::string> metrics;
   int jobs = args.jobs;
   try {
-    YAML::Node root = load_yaml_file(args.file, "sweep file");  // regular, bounded, file:line:col
+    YAML::Node root;
+    try {
+      root = YAML::Load(read_config_text(args.file, "sweep file"));  // regular, bounded
+    } catch (const YAML::Exception& e) {
+      throw SweepError(args.file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                       ": " + e.msg);
+    }
     if (!root.IsMap()) throw SweepError(args.file + ":1:1: a sweep file is a YAML map");
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "omniexec/format.hpp"
 #include "clock.hpp"
 #include "commands.hpp"
 #include "executive.hpp"

@@ -19,6 +19,7 @@
 
 #include "omniquad/contact.hpp"
 #include "params.hpp"  // omniexec_internal: the scenario loader's parameter validator
+#include "yaml_reader.hpp"
 
 namespace omniquad {
 namespace {
@@ -36,16 +37,9 @@ ParamSet validate(const std::string& overrides) {
     declare_contact_params(s);
     return s;
   }();
-  const YAML::Node params = YAML::Load(overrides);
-  const omniexec::Locator loc("params");
-  omniexec::ParamSources src;
-  src.scenario = &loc;
-  src.key = "params";
-  static const YAML::Node vehicle = YAML::LoadFile(kVehicleFile);
-  static const omniexec::Locator vloc(kVehicleFile);
-  src.vehicle = &vehicle;
-  src.vehicle_locator = &vloc;
-  return omniexec::validate_params(spec, "contact_test", params, src);
+  static const omniexec::ConfigNode vehicle = omniexec::load_config_file(kVehicleFile, "vehicle file");
+  return omniexec::validate_params(spec, "contact_test", omniexec::parse_config_text(overrides, "params", "params"),
+                                   &vehicle);
 }
 
 ContactParams params(const std::string& overrides = "{}") {

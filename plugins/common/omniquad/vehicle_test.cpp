@@ -16,6 +16,7 @@
 
 #include "omniquad/vehicle.hpp"
 #include "params.hpp"  // omniexec_internal: the scenario loader's parameter validator
+#include "yaml_reader.hpp"
 
 namespace omniquad {
 namespace {
@@ -31,19 +32,9 @@ constexpr double kPi = std::numbers::pi;
 /// them) against the declared vehicle parameters, the vehicle file filling
 /// in the rest when `with_file`, exactly as the executive does.
 ParamSet validate(const PluginSpec& spec, const std::string& overrides, bool with_file = true) {
-  const YAML::Node params = YAML::Load(overrides);
-  const omniexec::Locator loc("params");
-  omniexec::ParamSources src;
-  src.scenario = &loc;
-  src.key = "params";
-  YAML::Node vehicle;
-  omniexec::Locator vloc(kVehicleFile);
-  if (with_file) {
-    vehicle = YAML::LoadFile(kVehicleFile);
-    src.vehicle = &vehicle;
-    src.vehicle_locator = &vloc;
-  }
-  return omniexec::validate_params(spec, "vehicle_test", params, src);
+  static const omniexec::ConfigNode vehicle = omniexec::load_config_file(kVehicleFile, "vehicle file");
+  return omniexec::validate_params(spec, "vehicle_test", omniexec::parse_config_text(overrides, "params", "params"),
+                                   with_file ? &vehicle : nullptr);
 }
 
 PluginSpec all_params(unsigned groups = kAll) {

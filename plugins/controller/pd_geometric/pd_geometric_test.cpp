@@ -50,10 +50,16 @@ void expect_wrench(const Wrench& w, const Vec3& f, const Vec3& tau, double tol =
   EXPECT_EQ(w.frame, 1.0);
 }
 
-// Only the gains under test: everything else zero.
-const std::string kZeroGains =
-    "kp: [0, 0, 0], kd: [0, 0, 0], ki: [0, 0, 0], k_R: [0, 0, 0], k_w: [0, 0, 0], "
-    "ki_R: [0, 0, 0]";
+// Only the gains under test: every gain zero unless `params` (a YAML map's
+// entries, "kp: [1, 2, 3], ...") gives it (a key is given once: duplicate
+// keys are refused).
+std::string zero_gains_but(const std::string& params) {
+  std::string out = "{" + params;
+  for (const char* gain : {"kp", "kd", "ki", "k_R", "k_w", "ki_R"}) {
+    if (params.find(std::string(gain) + ":") == std::string::npos) out += std::string(", ") + gain + ": [0, 0, 0]";
+  }
+  return out + "}";
+}
 
 std::string config_error(const std::string& params_yaml) {
   return omniquad::test::config_error("pd_geometric", params_yaml);
@@ -140,7 +146,7 @@ TEST(PdGeometricController, HoverAndFeedForwardWrenchAtZeroError) {
 // f_W = -m kd_y 0.2 y_W, R^T y_W = x_B: f_B = (-0.2 m kd_y, 0, m g).
 TEST(PdGeometricController, TranslationalErrorsWithYawedBody) {
   const Vehicle veh = vehicle();
-  PluginHarness h("pd_geometric", "{" + kZeroGains + ", kp: [1, 2, 3], kd: [4, 5, 6]}", options());
+  PluginHarness h("pd_geometric", zero_gains_but("kp: [1, 2, 3], kd: [4, 5, 6]"), options());
   h.configure();
   h.activate();
   State& x = h.input<State>("state");
@@ -164,7 +170,7 @@ TEST(PdGeometricController, TranslationalErrorsWithYawedBody) {
 TEST(PdGeometricController, AttitudeAndRateTerms) {
   constexpr double kTolFirstOrder = 1e-8;
   const Vehicle veh = vehicle();
-  PluginHarness h("pd_geometric", "{" + kZeroGains + ", k_R: [1, 2, 3], k_w: [0.5, 0.25, 2]}",
+  PluginHarness h("pd_geometric", zero_gains_but("k_R: [1, 2, 3], k_w: [0.5, 0.25, 2]"),
                   options());
   h.configure();
   h.activate();
@@ -202,8 +208,8 @@ TEST(PdGeometricController, AttitudeAndRateTerms) {
 TEST(PdGeometricController, IntegratorsAndClamps) {
   const Vehicle veh = vehicle();
   PluginHarness h("pd_geometric",
-                  "{" + kZeroGains + ", ki: [2, 0, 0], ki_R: [0, 0, 0.5], integral_limit: 0.1, "
-                  "attitude_integral_limit: 0.01}",
+                  zero_gains_but("ki: [2, 0, 0], ki_R: [0, 0, 0.5], integral_limit: 0.1, "
+                                 "attitude_integral_limit: 0.01"),
                   options(100.0));
   h.configure();
   h.activate();
@@ -263,7 +269,7 @@ TEST(PdGeometricController, OptionalDisturbanceFeedForward) {
 // A non-finite input holds the last good output and the integrators.
 TEST(PdGeometricController, NonFiniteInputHoldsLastGoodOutput) {
   const Vehicle veh = vehicle();
-  PluginHarness h("pd_geometric", "{" + kZeroGains + ", ki: [1, 1, 1]}", options());
+  PluginHarness h("pd_geometric", zero_gains_but("ki: [1, 1, 1]"), options());
   h.configure();
   h.activate();
   State& x = h.input<State>("state");
