@@ -36,6 +36,7 @@
 
 #include "dds_bridge.hpp"
 #include "support/dds_event_reader.hpp"
+#include "support/dds_isolation.hpp"
 #include "support/dds_sockets.hpp"
 #include "executive.hpp"
 #include "omniexec/dds_pairing.hpp"
@@ -216,7 +217,7 @@ void expect_failsafe_invariants(const Log& log) {
 }
 
 TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
-  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  test::use_isolated_loopback();
   const int dom = 61;
   Events events(dom);
   const auto dir = test::temp_dir("remote_joystick_kill");
@@ -464,7 +465,7 @@ TEST(RemoteJoystick, ToolHelpAndBadInput) {
 // whose master plays the Haptic-OmniQuad firmware (frames in, feedback
 // frames out), through the serial_joystick driver's own code.
 TEST(RemoteJoystick, ToolDrivesTheRealDeviceThroughTheSerialDriver) {
-  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  test::use_isolated_loopback();
   int master = -1, slave = -1;
   ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
   const std::string tty = ::ptsname(master);
@@ -540,7 +541,7 @@ TEST(RemoteJoystick, ToolDrivesTheRealDeviceThroughTheSerialDriver) {
 // with samples arriving, a silence (failsafe: its event queued on the tick)
 // and samples again (resume): no allocation on the tick thread.
 TEST(RemoteJoystick, PacedTickWithTheDdsJoystickDoesNotAllocate) {
-  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  test::use_isolated_loopback();
   const int dom = 65;
   PluginLoader loader;
   Scenario sc = load_scenario(test::source_path("scenarios/remote_joystick.yaml"),
@@ -623,7 +624,7 @@ std::size_t index_of(const std::string& text, const std::string& what) {
 // too (it takes the torques of the first only). When the first ends, the
 // second takes the joystick and flies.
 TEST(RemoteJoystick, TwoExecutivesOnOneVehicleIdTheFirstFliesTheSecondHoldsThenTakesOver) {
-  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  test::use_isolated_loopback();
   const int dom = 66;
   const auto dir = test::temp_dir("remote_joystick_two_exec");
   const std::string out_a = (dir / "a").string(), out_b = (dir / "b").string();
@@ -701,7 +702,7 @@ TEST(RemoteJoystick, TwoExecutivesOnOneVehicleIdTheFirstFliesTheSecondHoldsThenT
 // own vehicle id: each flies from its own joystick only (one forward, one
 // backward), nobody sees a second executive or a second joystick.
 TEST(RemoteJoystick, TwoVehicleIdsOnOneDomainDoNotInterfere) {
-  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  test::use_isolated_loopback();
   const int dom = 67;
   const auto dir = test::temp_dir("remote_joystick_two_ids");
   const std::string out1 = (dir / "e1").string(), out2 = (dir / "e2").string();
@@ -749,7 +750,7 @@ TEST(RemoteJoystick, TwoVehicleIdsOnOneDomainDoNotInterfere) {
 // the device; when the first goes, the second's does. With the shipped
 // loopback.xml its sockets are what docs/dds.md says.
 TEST(RemoteJoystick, ToolAppliesTheTorquesOfTheExecutiveThatFliesOnly) {
-  setenv("CYCLONEDDS_URI", ("file://" + dds_default_config_path()).c_str(), 1);
+  test::use_isolated_loopback();
   int master = -1, slave = -1;
   ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
   const std::string tty = ::ptsname(master);

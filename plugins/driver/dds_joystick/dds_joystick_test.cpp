@@ -10,6 +10,7 @@
 // Waits are bounded (10 s) polls; nothing asserts a wall-clock duration.
 #include <dds/dds.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -23,7 +24,7 @@
 #include <vector>
 
 #include "omniexec/dds_pairing.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniexec_signals.h"
 #include "support/alloc_counter.hpp"
 #include "support/dds_event_reader.hpp"
@@ -31,17 +32,32 @@
 namespace omniexec {
 namespace {
 
-using testing::PluginHarness;
+using omniexec::PluginHarness;
 
-constexpr int kDomain = 52;  // dds_test uses 41..44, the two-process tests 60..
+// 120..133: no other DDS test uses them (dds_test 41.., dds_ros2_test 61..,
+// remote_joystick_test 61..68, dds_monitor_test 71..), and this test is not
+// in their RESOURCE_LOCK: ctest -j runs it beside them.
+constexpr int kDomain = 120;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void use_loopback() { setenv("CYCLONEDDS_URI", "file://" OMNIEXEC_DDS_LOOPBACK_XML, 1); }
+// loopback.xml with a discovery tag of this process's id: another test
+// program on the same domain (ctest -j, another checkout's run) is not
+// discovered (as tests/support/dds_isolation.hpp does for the others).
+void use_loopback() {
+  const std::string uri = "file://" OMNIEXEC_DDS_LOOPBACK_XML ",<Discovery><Tag>omniexec-test-" +
+                          std::to_string(::getpid()) + "</Tag></Discovery>";
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+}
 
+// The test's defaults (failsafe_timeout, deadline, lease 0.3 s), each
+// replaced by `extra`'s value of the same key.
 std::string params(int domain, const std::string& extra = "") {
-  return "{domain: " + std::to_string(domain) + ", failsafe_timeout: 0.3, deadline: 0.3, lease: 0.3" +
-         (extra.empty() ? "" : ", " + extra) + "}";
+  std::string p = "{domain: " + std::to_string(domain);
+  for (const char* k : {"failsafe_timeout", "deadline", "lease"}) {
+    if (extra.find(std::string(k) + ":") == std::string::npos) p += ", " + std::string(k) + ": 0.3";
+  }
+  return p + (extra.empty() ? "" : ", " + extra) + "}";
 }
 
 // A joystick as omniexec-joystick is one: a participant and a sticks writer
