@@ -15,12 +15,14 @@ omniexec_core_test(scenario_test SOURCES scenario_test.cpp LABELS unit)
 omniexec_core_test(alloc_test SOURCES alloc_test.cpp LABELS "unit;realtime")
 target_link_libraries(alloc_test PRIVATE omniexec_alloc_counter)
 omniexec_core_test(cli_test SOURCES cli_test.cpp LABELS "unit;cli")
+add_dependencies(cli_test omniexec-omniquad)
 omniexec_core_test(core_units_test SOURCES core_units_test.cpp LABELS unit)
 # Scratch arenas through libomniexec's own operator new (no counting allocator here).
 omniexec_core_test(scratch_test SOURCES scratch_test.cpp LABELS "unit;realtime")
 # servo-id: fits on cvode plant logs (tests/servo_id_steps.yaml), refusals, the CLI.
 omniexec_core_test(servo_id_test SOURCES servo_id_test.cpp LABELS unit)
 target_link_libraries(servo_id_test PRIVATE servo_id)
+add_dependencies(servo_id_test omniexec-omniquad)
 if(TARGET omniexec_plugin_cvode)
   add_dependencies(servo_id_test omniexec_plugin_cvode)
 endif()
@@ -106,9 +108,11 @@ add_dependencies(golden_test omniexec_plugin_cvode omniexec_plugin_momentum omni
 if(TARGET omniexec_plugin_simbody)
   add_dependencies(golden_test omniexec_plugin_simbody)
 endif()
+# core/dds/omniexec_signals.idl mirrors signals.hpp field for field (a check of the text: no DDS).
+omniexec_add_test(idl_test SOURCES idl_test.cpp LIBS omniexec_core LABELS unit)
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
 omniexec_core_test(envelope_test SOURCES envelope_test.cpp LABELS unit)
-add_dependencies(envelope_test omniexec_plugin_omni_static)
+add_dependencies(envelope_test omniexec_plugin_omni_static omniexec-omniquad)
 # omniexec run's report.html and plots (tools/omniexec/html_report.cpp) through the CLI.
 omniexec_core_test(report_test SOURCES report_test.cpp LABELS "unit;cli")
 # omniexec sweep (tools/omniexec/sweep_command.cpp) through the CLI.

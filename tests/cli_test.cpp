@@ -43,6 +43,27 @@ TEST(Cli, HelpOnEverything) {
   EXPECT_NE(r.out.find("--out"), std::string::npos);
 }
 
+// The generic command knows no vehicle: no OmniQuad symbol is linked into it
+// (the vehicle's commands are in omniexec-omniquad), and it offers none.
+TEST(Cli, LinksNoVehicleCode) {
+  FILE* p = ::popen(("nm -C --defined-only " + test::shell_quote(test::omniexec_binary()) + " 2>/dev/null").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string symbols;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) symbols += buf;
+  ::pclose(p);
+  ASSERT_NE(symbols.find("omniexec::cli::run"), std::string::npos) << "nm read no symbols";
+  EXPECT_EQ(symbols.find("omniquad::"), std::string::npos) << "omniexec links OmniQuad code";
+  EXPECT_EQ(symbols.find("servo_id::"), std::string::npos);
+  const auto r = test::run_cli({"--help"});
+  EXPECT_EQ(r.out.find("envelope"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("servo-id"), std::string::npos) << r.out;
+  const auto q = test::run_omniquad({"--help"});
+  EXPECT_EQ(q.code, 0);
+  EXPECT_NE(q.out.find("envelope"), std::string::npos) << q.out;
+  EXPECT_NE(q.out.find("servo-id"), std::string::npos) << q.out;
+}
+
 TEST(Cli, BadCommandLineExitsTwo) {
   EXPECT_EQ(test::run_cli({}).code, 2);
   EXPECT_EQ(test::run_cli({"fly"}).code, 2);

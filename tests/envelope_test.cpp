@@ -1,5 +1,5 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
-// `omniexec envelope` end to end through the real binary: exit codes, the
+// `omniexec-omniquad envelope` end to end through the real binary: exit codes, the
 // outputs, determinism for a seed, the +z force of four rotors at omega_max,
 // refusals of a bad vehicle file with file:line (docs/envelope.md).
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@ const std::string kVehicle = test::source_path("scenarios/vehicles/omniquad.yaml
 
 TEST(Envelope, WritesTablesJsonAndPlots) {
   const auto dir = test::temp_dir("envelope_run");
-  auto r = test::run_cli({"envelope", kVehicle, "--samples", "3000", "--out", dir.string()}, "envelope");
+  auto r = test::run_omniquad({"envelope", kVehicle, "--samples", "3000", "--out", dir.string()}, "envelope");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const YAML::Node j = YAML::LoadFile((dir / "envelope.json").string());
   EXPECT_EQ(j["allocator"].as<std::string>(), "omni_static");
@@ -59,7 +59,7 @@ TEST(Envelope, DeterministicForASeed) {
   std::string json[3];
   for (int i = 0; i < 3; ++i) {
     const std::string seed = i < 2 ? "5" : "6";
-    auto r = test::run_cli({"envelope", kVehicle, "--samples", "1000", "--seed", seed, "--no-plots",
+    auto r = test::run_omniquad({"envelope", kVehicle, "--samples", "1000", "--seed", seed, "--no-plots",
                             "--out", (dir / std::to_string(i)).string()}, "envelope");
     ASSERT_EQ(r.code, 0) << r.err;
     json[i] = test::read_file(dir / std::to_string(i) / "envelope.json");
@@ -78,25 +78,25 @@ TEST(Envelope, BadInputExitsTwo) {
   const int line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n')) + 1;
   text.replace(pos, 15, "  k_f: -1");
   const std::string bad = test::write_file(dir / "bad.yaml", text);
-  auto r = test::run_cli({"envelope", bad, "--out", (dir / "out").string()}, "envelope");
+  auto r = test::run_omniquad({"envelope", bad, "--out", (dir / "out").string()}, "envelope");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(bad + ":" + std::to_string(line) + ":8: rotor.k_f: -1 is outside"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "envelope.json"));
   const std::string broken = test::write_file(dir / "broken.yaml", "rotor: [1,\n  k_f: 2\n");
-  r = test::run_cli({"envelope", broken}, "envelope");
+  r = test::run_omniquad({"envelope", broken}, "envelope");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(broken + ":3:1: "), std::string::npos) << r.err;
-  r = test::run_cli({"envelope", (dir / "none.yaml").string()}, "envelope");
+  r = test::run_omniquad({"envelope", (dir / "none.yaml").string()}, "envelope");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("cannot open vehicle file"), std::string::npos) << r.err;
-  r = test::run_cli({"envelope", kVehicle, "--allocator", "no_such_plugin"}, "envelope");
+  r = test::run_omniquad({"envelope", kVehicle, "--allocator", "no_such_plugin"}, "envelope");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no_such_plugin"), std::string::npos) << r.err;
-  r = test::run_cli({"envelope", kVehicle, "--params", "{k_yaw: 3}"}, "envelope");
+  r = test::run_omniquad({"envelope", kVehicle, "--params", "{k_yaw: 3}"}, "envelope");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("k_yaw"), std::string::npos) << r.err;
-  EXPECT_EQ(test::run_cli({"envelope"}, "envelope").code, 2);
-  EXPECT_EQ(test::run_cli({"envelope", kVehicle, "--samples", "0"}, "envelope").code, 2);
+  EXPECT_EQ(test::run_omniquad({"envelope"}, "envelope").code, 2);
+  EXPECT_EQ(test::run_omniquad({"envelope", kVehicle, "--samples", "0"}, "envelope").code, 2);
 }
 
 }  // namespace

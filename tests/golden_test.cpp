@@ -73,9 +73,13 @@ TEST(Golden, ShippedScenariosGiveTheRecordedOutputsByteForByte) {
     args.insert(args.end(), run.args.begin(), run.args.end());
     const auto r = test::run_cli(args, "golden");
     ASSERT_LE(r.code, 1) << run.name << "\n" << r.err;
-    std::vector<std::pair<std::string, std::string>> files{
-        {"log.csv", test::read_file(out / "log.csv")},
-        {"summary.json", test::deterministic_part(test::read_file(out / "summary.json"))}};
+    // The summary names the scenario by its path: hash it relative to the
+    // checkout, so the hashes do not depend on where the checkout is.
+    std::string summary = test::deterministic_part(test::read_file(out / "summary.json"));
+    const std::string root = std::string(OMNIEXEC_SOURCE_DIR) + "/";
+    for (auto pos = summary.find(root); pos != std::string::npos; pos = summary.find(root)) summary.erase(pos, root.size());
+    std::vector<std::pair<std::string, std::string>> files{{"log.csv", test::read_file(out / "log.csv")},
+                                                           {"summary.json", summary}};
     for (const auto& e : fs::directory_iterator(out)) {
       const std::string f = e.path().filename().string();
       if (f != "log.csv" && (e.path().extension() == ".csv" || e.path().extension() == ".md")) {

@@ -2,7 +2,7 @@
 //
 // servo-id (tools/servo_id): fits on logs the cvode plant wrote with known
 // servo parameters, refusals of malformed logs (the message is asserted),
-// and `omniexec servo-id` end to end (output block, exit codes).
+// and `omniexec-omniquad servo-id` end to end (output block, exit codes).
 //
 // The logs come from tests/servo_id_steps.yaml: tilt-angle steps fed to the
 // plant as scenario actuator commands, no controller, the body held still;
@@ -310,7 +310,7 @@ TEST(ServoIdRefuses, TooFewSamplesOrNoMotionOrWrongUnits) {
 TEST(ServoIdCli, PrintsAServoBlockReadyForTheVehicleFile) {
   const Truth truth{0.0125, 3.0, 0.06};
   const std::string log = plant_log("cli", truth);
-  const test::CliResult r = test::run_cli({"servo-id", log, "--servo", "1"}, "servo_id");
+  const test::CliResult r = test::run_omniquad({"servo-id", log, "--servo", "1"}, "servo_id");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   // The output is YAML (comments and the block): paste it as is.
@@ -324,7 +324,7 @@ TEST(ServoIdCli, PrintsAServoBlockReadyForTheVehicleFile) {
 
   // --servo all: servos 0..3 fitted, the unused slots 4..7 skipped, the
   // block is the median (all four servos are the same here).
-  const test::CliResult all = test::run_cli({"servo-id", log, "--servo", "all"}, "servo_id");
+  const test::CliResult all = test::run_omniquad({"servo-id", log, "--servo", "all"}, "servo_id");
   ASSERT_EQ(all.code, 0) << all.err;
   EXPECT_NE(all.out.find("# note: servo 7 skipped"), std::string::npos) << all.out;
   EXPECT_NE(all.out.find("# servo 3: dead_time"), std::string::npos) << all.out;
@@ -340,7 +340,7 @@ TEST(ServoIdCli, BenchColumnsThroughTheOptions) {
   for (auto& r : rows) text += r.substr(0, r.rfind(',')) + "\n";
   const std::string path = test::write_file(test::temp_dir("servo_id_bench") / "b.csv", text);
   const test::CliResult r =
-      test::run_cli({"servo-id", path, "--time-column", "time", "--command-prefix", "cmd",
+      test::run_omniquad({"servo-id", path, "--time-column", "time", "--command-prefix", "cmd",
                      "--angle-prefix", "pos", "--max-dead-time", "0.02"},
                     "servo_id");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -353,31 +353,31 @@ TEST(ServoIdCli, BenchColumnsThroughTheOptions) {
 
 TEST(ServoIdCli, ExitCodeTwoWithTheReasonOnStderr) {
   const std::string missing = (test::temp_dir("servo_id_cli_bad") / "none.csv").string();
-  test::CliResult r = test::run_cli({"servo-id", missing}, "servo_id");
+  test::CliResult r = test::run_omniquad({"servo-id", missing}, "servo_id");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
-  EXPECT_EQ(r.err, "omniexec: servo-id: " + missing +
+  EXPECT_EQ(r.err, "omniexec-omniquad: servo-id: " + missing +
                        ": cannot open the log (no such file, or not readable)\n");
 
   auto rows = good_rows();
   rows[50] = "0.048,0.1,0.05,7";
   const std::string backwards = small_log("cli_backwards.csv", rows);
-  r = test::run_cli({"servo-id", backwards}, "servo_id");
+  r = test::run_omniquad({"servo-id", backwards}, "servo_id");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(backwards + ":52: time 0.048"), std::string::npos) << r.err;
 
-  r = test::run_cli({"servo-id", backwards, "--servo", "first"}, "servo_id");
+  r = test::run_omniquad({"servo-id", backwards, "--servo", "first"}, "servo_id");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--servo 'first' is not a servo index"), std::string::npos) << r.err;
 
-  r = test::run_cli({"servo-id"}, "servo_id");  // no log: CLI11 refuses
+  r = test::run_omniquad({"servo-id"}, "servo_id");  // no log: CLI11 refuses
   EXPECT_EQ(r.code, 2);
 
   // --servo all on a log where nothing moves.
   std::vector<std::string> still;
   for (int k = 0; k < 100; ++k) still.push_back(std::to_string(k * 1e-3) + ",0,0,7");
   const std::string path = small_log("cli_still.csv", still);
-  r = test::run_cli({"servo-id", path, "--servo", "all"}, "servo_id");
+  r = test::run_omniquad({"servo-id", path, "--servo", "all"}, "servo_id");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("never changes"), std::string::npos) << r.err;
 }

@@ -59,13 +59,14 @@ inline std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-/// Run the real omniexec binary with `args`; capture stdout, stderr, exit code.
-inline CliResult run_cli(const std::vector<std::string>& args, const std::string& tag = "cli") {
+/// Run the real binary $B/bin/<binary> with `args`; capture stdout, stderr, exit code.
+inline CliResult run_tool(const std::string& binary, const std::vector<std::string>& args,
+                          const std::string& tag = "cli") {
   static int counter = 0;
   auto dir = std::filesystem::path(OMNIEXEC_BINARY_DIR) / "tests" / "tmp" / "cli_capture";
   std::filesystem::create_directories(dir);
   const std::string base = (dir / (tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++))).string();
-  std::string cmd = shell_quote(omniexec_binary());
+  std::string cmd = shell_quote(std::string(OMNIEXEC_BINARY_DIR) + "/bin/" + binary);
   for (const auto& a : args) cmd += " " + shell_quote(a);
   cmd += " >" + shell_quote(base + ".out") + " 2>" + shell_quote(base + ".err") + " </dev/null";
   const int status = std::system(cmd.c_str());
@@ -74,6 +75,15 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::string
   r.out = read_file(base + ".out");
   r.err = read_file(base + ".err");
   return r;
+}
+
+/// Run the real omniexec binary with `args`.
+inline CliResult run_cli(const std::vector<std::string>& args, const std::string& tag = "cli") {
+  return run_tool("omniexec", args, tag);
+}
+/// Run the vehicle tool omniexec-omniquad (envelope, servo-id) with `args`.
+inline CliResult run_omniquad(const std::vector<std::string>& args, const std::string& tag = "omniquad") {
+  return run_tool("omniexec-omniquad", args, tag);
 }
 
 /// Run the real omniexec binary without a shell, with an optional file size

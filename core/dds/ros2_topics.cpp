@@ -234,7 +234,7 @@ void Ros2Mirror::write(double t, const double* d, dds_time_t source) noexcept {
       Wrench w;
       std::memcpy(static_cast<void*>(&w), d, sizeof w);
       geometry_msgs_msg_dds__WrenchStamped_ ws{};
-      fill_header(ws.header, t, (w.frame == 1.0 ? frames_->body_frame : frames_->world_frame).c_str());
+      fill_header(ws.header, t, (w.frame == kWrenchInBody ? frames_->body_frame : frames_->world_frame).c_str());
       ws.wrench.force = {w.f[0], w.f[1], w.f[2]};
       ws.wrench.torque = {w.tau[0], w.tau[1], w.tau[2]};
       put(*outs_[0], &ws, source);

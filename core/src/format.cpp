@@ -14,9 +14,9 @@ std::string format_double(double v) {
   return std::string(buf, p);
 }
 
-std::string format_doubles(std::span<const double> v) {
+std::string format_doubles(const double* v, std::size_t n) {
   std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_double(v[i]);
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + format_double(v[i]);
   return s + "]";
 }
 

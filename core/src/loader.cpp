@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "params.hpp"
+
 namespace omniexec {
 namespace fs = std::filesystem;
 
@@ -83,6 +85,11 @@ std::string join(const std::vector<std::string>& v, std::string_view sep) {
 LoadedPlugin::LoadedPlugin(void* handle, const PluginDescriptor* descriptor, std::string path)
     : handle_(handle), descriptor_(descriptor), path_(std::move(path)) {
   descriptor_->describe(spec_);
+  for (const auto& p : spec_.params()) {
+    if (const std::string why = declaration_problem(p); !why.empty()) {
+      throw LoadError("plugin library " + path_ + " declares " + why);
+    }
+  }
 }
 
 LoadedPlugin::~LoadedPlugin() {
@@ -257,6 +264,8 @@ std::shared_ptr<LoadedPlugin> PluginLoader::load_file(const std::string& path) {
   }
   try {
     return std::make_shared<LoadedPlugin>(handle, d, path);
+  } catch (const LoadError&) {
+    throw;
   } catch (const std::exception& e) {
     throw LoadError("plugin library " + path + ": describe() failed: " + e.what());
   }

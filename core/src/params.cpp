@@ -1,6 +1,7 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 #include "params.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "omniexec/format.hpp"
@@ -39,14 +40,36 @@ const std::string& ParamSet::get_string(std::string_view name) const {
 std::span<const double> ParamSet::get_array(std::string_view name) const {
   return get(name, ParamType::DoubleArray).numbers;
 }
+std::size_t ParamSet::get_choice(std::string_view name) const {
+  const ParamValue& v = get(name, ParamType::String);
+  if (v.spec != nullptr) {
+    for (std::size_t i = 0; i < v.spec->choices.size(); ++i) {
+      if (v.spec->choices[i] == v.text) return i;
+    }
+  }
+  throw ConfigError("parameter '" + std::string(name) + "' was not declared with one_of(...)");
+}
+
 std::string ParamSet::where(std::string_view name) const {
   const ParamValue* v = find(name);
   return v ? v->where : std::string("(undeclared)");
 }
 
 std::string range_text(const ParamSpec& spec) {
-  return "[" + format_double(spec.min) + ", " + format_double(spec.max) + "]";
+  return (spec.min_exclusive ? "(" : "[") + format_double(spec.min) + ", " + format_double(spec.max) + "]" +
+         (spec.finite && (std::isinf(spec.min) || std::isinf(spec.max)) ? ", finite" : "");
 }
+
+namespace {
+// The reason `v` breaks the declared range, or "".
+std::string range_problem(const ParamSpec& spec, double v) {
+  const bool below = spec.min_exclusive ? !(v > spec.min) : !(v >= spec.min);
+  if (below || !(v <= spec.max) || (spec.finite && !std::isfinite(v))) {
+    return format_double(v) + " is outside " + range_text(spec);
+  }
+  return "";
+}
+}  // namespace
 
 namespace {
 
@@ -66,9 +89,8 @@ const ConfigNode* find_vehicle_key(const ConfigNode& root, const std::string& do
 }
 
 void check_range(const ConfigNode& node, const ParamSpec& spec, const std::string& plugin, double v) {
-  if (v < spec.min || v > spec.max || std::isnan(v)) {
-    node.fail(format_double(v) + " is outside " + range_text(spec) + " (parameter '" + spec.name + "' of plugin " +
-              plugin + ", unit " + spec.unit + ")");
+  if (const std::string why = range_problem(spec, v); !why.empty()) {
+    node.fail(why + " (parameter '" + spec.name + "' of plugin " + plugin + ", unit " + spec.unit + ")");
   }
 }
 
@@ -89,6 +111,13 @@ ParamValue read_value(const ConfigNode& node, const ParamSpec& spec, const std::
       return v;
     case ParamType::String:
       v.text = read_string(node);
+      if (!spec.choices.empty() &&
+          std::find(spec.choices.begin(), spec.choices.end(), v.text) == spec.choices.end()) {
+        std::string list;
+        for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+        node.fail("'" + v.text + "' is not one of " + list + " (parameter '" + spec.name + "' of plugin " + plugin +
+                  ")");
+      }
       return v;
     case ParamType::DoubleArray:
       v.numbers = read_doubles(node);
@@ -152,6 +181,25 @@ ParamSet validate_params(const PluginSpec& spec, const std::string& plugin, cons
   return out;
 }
 
+std::string declaration_problem(const ParamSpec& p) {
+  if (!p.choices.empty() && p.type != ParamType::String) {
+    return "parameter '" + p.name + "' has choices but is not a string";
+  }
+  if (!p.has_default) return "";
+  if (p.type == ParamType::String) {
+    if (!p.choices.empty() && std::find(p.choices.begin(), p.choices.end(), p.default_string) == p.choices.end()) {
+      return "parameter '" + p.name + "': its default '" + p.default_string + "' is not one of its choices";
+    }
+    return "";
+  }
+  for (double v : p.default_numbers) {
+    if (const std::string why = range_problem(p, v); !why.empty()) {
+      return "parameter '" + p.name + "': its default " + why;
+    }
+  }
+  return "";
+}
+
 std::string check_tunable(const PluginSpec& spec, const std::string& plugin,
                           const std::string& name, double value) {
   for (const auto& p : spec.params()) {
@@ -160,8 +208,8 @@ std::string check_tunable(const PluginSpec& spec, const std::string& plugin,
     if (p.type != ParamType::Double && p.type != ParamType::Int && p.type != ParamType::Bool) {
       return "parameter '" + name + "' of plugin " + plugin + " is not a scalar number";
     }
-    if (!(value >= p.min && value <= p.max)) {
-      return format_double(value) + " is outside " + range_text(p) + " (parameter '" + name +
+    if (const std::string why = range_problem(p, value); !why.empty()) {
+      return why + " (parameter '" + name +
              "' of plugin " + plugin + ")";
     }
     return "";

@@ -25,6 +25,7 @@ class ParamSet final : public Params {
   bool get_bool(std::string_view name) const override;
   const std::string& get_string(std::string_view name) const override;
   std::span<const double> get_array(std::string_view name) const override;
+  std::size_t get_choice(std::string_view name) const override;
   std::string where(std::string_view name) const override;
 
   const ParamValue* find(std::string_view name) const;
@@ -46,12 +47,18 @@ class ParamSet final : public Params {
 ParamSet validate_params(const PluginSpec& spec, const std::string& plugin, const ConfigNode& params,
                          const ConfigNode* vehicle);
 
+/// "" when the declaration of `spec` is consistent (its default, when it has
+/// one, meets its own range and choices; choices only on a String), else
+/// why not. The loader refuses a plugin whose declaration is not.
+std::string declaration_problem(const ParamSpec& spec);
+
 /// Check one run-time value for a tunable parameter. Returns "" when fine,
 /// else the reason.
 std::string check_tunable(const PluginSpec& spec, const std::string& plugin,
                           const std::string& name, double value);
 
-/// "[lo, hi]" text of a declared range.
+/// "[lo, hi]" (or "(lo, hi]") text of a declared range, with ", finite"
+/// when infinities are refused.
 std::string range_text(const ParamSpec& spec);
 
 }  // namespace omniexec

@@ -39,7 +39,7 @@ OMNIEXEC_SIGNAL_TYPES(OMNIEXEC_TABLE)
 
 const std::array<SignalTypeInfo, static_cast<std::size_t>(SignalType::kCount)> kTypes = {{
 #define OMNIEXEC_TYPE_ENTRY(Cpp, yaml, FIELDS) \
-  {SignalType::Cpp, yaml, sizeof(Cpp) / sizeof(double), std::span<const FieldInfo>(k##Cpp##Fields)},
+  {SignalType::Cpp, yaml, sizeof(Cpp) / sizeof(double), std::span<const FieldInfo>(k##Cpp##Fields), #Cpp},
     OMNIEXEC_SIGNAL_TYPES(OMNIEXEC_TYPE_ENTRY)
 #undef OMNIEXEC_TYPE_ENTRY
 }};

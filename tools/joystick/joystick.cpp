@@ -41,7 +41,7 @@
 
 #include "dds_bridge.hpp"  // dds_default_config_path()
 #include "omniexec/dds_pairing.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniexec_signals.h"
 
 namespace {
@@ -315,11 +315,11 @@ int main(int argc, char** argv) {
   }
 
   // The source plugin, through the real loader and parameter validation.
-  omniexec::testing::HarnessOptions hopt;
+  omniexec::HarnessOptions hopt;
   hopt.base_rate_hz = o.rate;
-  std::unique_ptr<omniexec::testing::PluginHarness> src;
+  std::unique_ptr<omniexec::PluginHarness> src;
   try {
-    src = std::make_unique<omniexec::testing::PluginHarness>(o.source, params, hopt);
+    src = std::make_unique<omniexec::PluginHarness>(o.source, params, hopt);
     src->configure();
   } catch (const std::exception& e) {
     return fail(std::string("--source ") + o.source + ": " + e.what());

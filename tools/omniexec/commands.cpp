@@ -106,37 +106,6 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
 
 }  // namespace
 
-bool write_file_atomic(const fs::path& path, const std::string& text, std::string& error) {
-  const std::string tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    error = path.string() + ": " + std::strerror(errno);
-    return false;
-  }
-  std::size_t off = 0;
-  int err = 0;
-  while (off < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = n < 0 ? errno : EFBIG;
-      break;
-    }
-    off += static_cast<std::size_t>(n);
-  }
-  // fsync before the rename: after a crash the file is either the old one
-  // or the whole new one.
-  if (err == 0 && ::fsync(fd) != 0 && errno != EINVAL) err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
-  if (err != 0) {
-    ::unlink(tmp.c_str());  // no temporary file survives a failure
-    error = path.string() + ": " + std::strerror(err);
-    return false;
-  }
-  return true;
-}
-
 int run(const RunArgs& args) {
   install_signal_handlers();
   PluginLoader loader;
@@ -327,8 +296,12 @@ std::string describe_param(const ParamSpec& p) {
     o << " required";
   }
   if (p.type != ParamType::String && p.type != ParamType::Bool &&
-      (std::isfinite(p.min) || std::isfinite(p.max))) {
+      (std::isfinite(p.min) || std::isfinite(p.max) || p.finite)) {
     o << " range " << range_text(p);
+  }
+  if (!p.choices.empty()) {
+    o << " one of";
+    for (std::size_t i = 0; i < p.choices.size(); ++i) o << (i ? ", " : " ") << p.choices[i];
   }
   if (!p.vehicle_key.empty()) o << " (vehicle: " << p.vehicle_key << ")";
   if (p.tunable) o << " (tunable)";

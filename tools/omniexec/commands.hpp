@@ -7,12 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace omniexec::cli {
+#include "output.hpp"  // exit codes, write_file_atomic
 
-// Exit codes of every subcommand.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailed = 1;    // an expectation failed or the run failed
-inline constexpr int kExitBadInput = 2;  // bad scenario, plugin, parameter or command line
+namespace omniexec::cli {
 
 struct RunArgs {
   std::string scenario;
@@ -40,9 +37,6 @@ bool write_tables(const Scenario& s, const RunSummary& r, const std::filesystem:
 bool write_plots(const Scenario& s, const std::vector<std::string>& columns,
                  const std::filesystem::path& out, std::string& error);
 
-/// Write `text` to `path` through a temporary file and a rename, so a reader
-/// never sees half a file. False with `error` set on failure.
-bool write_file_atomic(const std::filesystem::path& path, const std::string& text, std::string& error);
 int check(const std::string& scenario, const std::vector<std::string>& sets);
 int plugins(const std::string& name, bool show_path);
 

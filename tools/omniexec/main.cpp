@@ -3,8 +3,6 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "servo_id_command.hpp"
-#include "envelope_command.hpp"
 #include "sweep_command.hpp"
 
 int main(int argc, char** argv) {
@@ -71,33 +69,6 @@ int main(int argc, char** argv) {
                        "Also run rt-tests' cyclictest with the same settings, if installed");
   timing_cmd->add_option("-o,--out", timing_args.out, "Output folder (default out/timing)");
 
-  ServoIdArgs servo_id_args;
-  auto* servo_id_cmd = app.add_subcommand(
-      "servo-id", "Fit the servo model (dead time -> rate limit -> first-order lag) to a\n"
-                  "command/angle log (omniexec run's log.csv, or a bench log in the same columns)\n"
-                  "and print a servo: block for the vehicle file. Exit code 0, or 2 when the log\n"
-                  "is refused. See docs/servo_lag.md.");
-  servo_id_cmd->add_option("log", servo_id_args.log, "Log CSV file")->required();
-  servo_id_cmd->add_option("--servo", servo_id_args.servo, "Servo index, or 'all'")->capture_default_str();
-  servo_id_cmd->add_option("--time-column", servo_id_args.time_column, "Time column [s]")->capture_default_str();
-  servo_id_cmd->add_option("--command-prefix", servo_id_args.command_prefix,
-                           "Command columns <prefix>.<i> [rad]")->capture_default_str();
-  servo_id_cmd->add_option("--angle-prefix", servo_id_args.angle_prefix,
-                           "Angle columns <prefix>.<i> [rad]")->capture_default_str();
-  servo_id_cmd->add_option("--max-dead-time", servo_id_args.max_dead_time,
-                           "Largest dead time searched [s]")->capture_default_str();
-
-  EnvelopeArgs env_args;  // omniexec envelope (envelope_command.cpp, docs/envelope.md)
-  auto* env_cmd = app.add_subcommand("envelope", "Wrench envelope of the vehicle through its allocator plugin: axis maxima,\n"
-      "efficiency indices, 3D plots; writes OUT/envelope.md and OUT/envelope.json. Exit 0, or 2 on bad input.");
-  env_cmd->add_option("vehicle", env_args.vehicle, "Vehicle YAML file")->required();
-  env_cmd->add_option("--allocator", env_args.allocator, "Allocator plugin")->capture_default_str();
-  env_cmd->add_option("--params", env_args.params, "Allocator parameters, a YAML map")->capture_default_str();
-  env_cmd->add_option("--samples", env_args.samples, "Random wrenches per set")->capture_default_str();
-  env_cmd->add_option("--seed", env_args.seed, "Random seed")->capture_default_str();
-  env_cmd->add_option("-o,--out", env_args.out, "Output folder (default out/envelope)");
-  env_cmd->add_flag("--no-plots", env_args.no_plots, "Skip the gnuplot PNGs");
-
   SweepArgs sweep_args;  // omniexec sweep (sweep_command.cpp, docs/sweeps.md)
   auto* sweep_cmd = app.add_subcommand("sweep", "Run scenarios over a grid or list of --set variations in parallel\n"
       "processes; write OUT/results.csv and .md (one row per run). Exit 0 all ok, 1 a run not ok, 2 bad file.");
@@ -115,8 +86,6 @@ int main(int argc, char** argv) {
   if (*check_cmd) return check(check_file, check_sets);
   if (*plugins_cmd) return plugins(plugin_name, show_path);
   if (*timing_cmd) return timing(timing_args);
-  if (*servo_id_cmd) return servo_id(servo_id_args);
-  if (*env_cmd) return envelope(env_args);
   if (*sweep_cmd) return sweep(sweep_args);
   return kExitBadInput;
 }

@@ -541,7 +541,7 @@ std::string format_fits(const ServoLog& log, const std::vector<ServoFit>& fits,
                         const std::vector<std::string>& notes) {
   std::ostringstream o;
   const double T = log.period;
-  o << "# omniexec servo-id " << log.path << "\n";
+  o << "# omniexec-omniquad servo-id " << log.path << "\n";
   o << "# " << log.time.size() << " samples every " << num(T) << " s (" << num(1.0 / T)
     << " Hz), t = " << num(log.time.front()) << " .. " << num(log.time.back()) << " s\n";
   o << "# model: dead time -> rate limit -> first-order lag (omniquad::ServoModel), fitted by\n"

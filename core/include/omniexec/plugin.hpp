@@ -49,7 +49,10 @@ enum class ParamType : std::uint8_t { Double, Int, Bool, String, DoubleArray };
 const char* to_string(PluginKind kind) noexcept;
 const char* to_string(ParamType type) noexcept;
 
-/// A declared parameter: type, unit, default, range, documentation.
+/// A declared parameter: type, unit, default, range, documentation. The
+/// executive checks every value against it before configure() runs (type,
+/// size, range, finiteness, choices), with the file and line of a bad value:
+/// a plugin does not check its declared constraints again.
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::Double;
@@ -60,6 +63,9 @@ struct ParamSpec {
   std::string default_string;           ///< String
   double min = -std::numeric_limits<double>::infinity();  ///< inclusive, each element
   double max = std::numeric_limits<double>::infinity();   ///< inclusive, each element
+  bool min_exclusive = false;  ///< the range is (min, max]: e.g. positive()
+  bool finite = false;         ///< +-inf refused (a NaN is always refused)
+  std::vector<std::string> choices;  ///< String: the allowed values (empty: any)
   std::size_t size = 1;     ///< DoubleArray: required element count (0 = any)
   std::string vehicle_key;  ///< when set, the vehicle file's value is the default
   bool tunable = false;     ///< may be changed at run time (timeline `param` event)
@@ -71,7 +77,32 @@ class ParamBuilder {
   explicit ParamBuilder(ParamSpec& spec) : spec_(&spec) {}
   ParamBuilder& unit(std::string u) { spec_->unit = std::move(u); return *this; }
   ParamBuilder& doc(std::string d) { spec_->doc = std::move(d); return *this; }
+  /// Inclusive range of the value (each element of an array).
   ParamBuilder& range(double lo, double hi) { spec_->min = lo; spec_->max = hi; return *this; }
+  /// > lo: the range's lower end excluded ((lo, max]).
+  ParamBuilder& greater_than(double lo) {
+    spec_->min = lo;
+    spec_->min_exclusive = true;
+    return *this;
+  }
+  /// > 0 (and finite): a period, a mass, a limit.
+  ParamBuilder& positive() {
+    spec_->min = 0;
+    spec_->min_exclusive = true;
+    spec_->finite = true;
+    return *this;
+  }
+  /// >= 0 (and finite): a gain, a damping.
+  ParamBuilder& nonnegative() {
+    spec_->min = 0;
+    spec_->finite = true;
+    return *this;
+  }
+  /// Not +-inf (a NaN is never accepted).
+  ParamBuilder& finite() { spec_->finite = true; return *this; }
+  /// String parameters: the value must be one of `values`; read it as an
+  /// index with Params::get_choice().
+  ParamBuilder& one_of(std::vector<std::string> values) { spec_->choices = std::move(values); return *this; }
   /// Default from the vehicle file key (dot path, e.g. "rotor.k_f").
   ParamBuilder& vehicle(std::string key) { spec_->vehicle_key = std::move(key); return *this; }
   ParamBuilder& tunable() { spec_->tunable = true; return *this; }
@@ -136,6 +167,9 @@ class Params {
   virtual bool get_bool(std::string_view name) const = 0;
   virtual const std::string& get_string(std::string_view name) const = 0;
   virtual std::span<const double> get_array(std::string_view name) const = 0;
+  /// A String parameter declared one_of(...): the index of its value in the
+  /// declared list (so a plugin maps it to its own enum, no string parsing).
+  virtual std::size_t get_choice(std::string_view name) const = 0;
   /// Where the value came from, for error messages: "scenarios/x.yaml:14:7",
   /// "vehicle scenarios/vehicles/v.yaml:3:5", "--set ..." or "default".
   virtual std::string where(std::string_view name) const = 0;

@@ -124,6 +124,12 @@ OMNIEXEC_SIGNAL_TYPES(OMNIEXEC_DECLARE_SIGNAL)
 #undef OMNIEXEC_DECLARE_SIGNAL
 #undef OMNIEXEC_DECLARE_FIELD
 
+/// The codes of Wrench::frame (an Enum field): the frame a wrench is
+/// expressed in. Any other value is not a wrench (treat it as no input).
+inline constexpr double kWrenchInWorld = 0.0;  ///< W
+inline constexpr double kWrenchInBody = 1.0;   ///< B
+constexpr bool valid_wrench_frame(double code) noexcept { return code == kWrenchInWorld || code == kWrenchInBody; }
+
 /// Run-time identity of a signal type.
 enum class SignalType : std::uint8_t {
 #define OMNIEXEC_ENUM_ENTRY(Cpp, yaml, FIELDS) Cpp,
@@ -166,6 +172,7 @@ struct SignalTypeInfo {
   const char* name;     ///< YAML/type name, e.g. "state"
   std::size_t doubles;  ///< size in doubles
   std::span<const FieldInfo> fields;
+  const char* cpp_name;  ///< C++ struct name, e.g. "State" (also the DDS type's name)
 };
 
 /// Table entry for `type`. Never fails for a valid enum value.

@@ -45,6 +45,7 @@
 #include <string>
 #include <string_view>
 
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniquad/vehicle.hpp"
 
@@ -70,13 +71,9 @@ constexpr double kClipTol = 1e-12;
 constexpr double kZeroThrust = 1e-12;
 constexpr unsigned kVehicleGroups = omniquad::kGeometry | omniquad::kRotor | omniquad::kServo;
 
-std::string text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
+using omniexec::format_double;
 
-enum class Mode { kDamped, kDampedLsq, kPinv };
+enum class Mode { kDamped, kDampedLsq, kPinv };  // the order of the `mode` parameter's one_of
 
 /// Moore-Penrose pseudo-inverse by SVD; singular values below
 /// kRankTol * sigma_max are dropped. Non-real-time (dynamic sizes).
@@ -117,7 +114,7 @@ class OmniStaticAllocator final : public Task {
     spec.description(
         "static allocation of the tilt-rotor quadrotor (paper eq. 4): wrench in B -> rotor "
         "speeds and tilt angles; modes damped (default), damped_lsq, pinv");
-    spec.param_string("mode", "damped")
+    spec.param_string("mode", "damped").one_of({"damped", "damped_lsq", "pinv"})  // = enum Mode
         .doc("damped: eq. 4 moment sharing with exact forces; damped_lsq: eq. 4 as the plain "
              "least-squares formula; pinv: joint 6x8 pseudo-inverse, k-free");
     spec.param_double("k_roll", 0.0).unit("1").range(0.0, 1.0).tunable()
@@ -138,24 +135,8 @@ class OmniStaticAllocator final : public Task {
 
   /// Non-real-time. Throws ConfigError with the offending values.
   void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
-    const std::string& mode = params.get_string("mode");
-    if (mode == "damped") {
-      mode_ = Mode::kDamped;
-    } else if (mode == "damped_lsq") {
-      mode_ = Mode::kDampedLsq;
-    } else if (mode == "pinv") {
-      mode_ = Mode::kPinv;
-    } else {
-      throw ConfigError("mode = '" + mode + "' is not one of damped, damped_lsq, pinv (" +
-                        params.where("mode") + ")");
-    }
-    for (const char* name : {"k_roll", "k_pitch", "k_yaw"}) {
-      const double k = params.get_double(name);
-      if (!(k >= 0.0 && k <= 1.0)) {
-        throw ConfigError(std::string(name) + " = " + text(k) + " is outside [0, 1] (" +
-                          params.where(name) + ")");
-      }
-    }
+    // Each value meets its declaration (mode one of three, each k in [0, 1]).
+    mode_ = static_cast<Mode>(params.get_choice("mode"));
     k_ << params.get_double("k_roll"), params.get_double("k_pitch"), params.get_double("k_yaw");
     vehicle_ = omniquad::read_vehicle_params(params, kVehicleGroups);
 
@@ -168,7 +149,7 @@ class OmniStaticAllocator final : public Task {
       throw ConfigError("the vertical allocation matrix A^v (rows Fz, Mx, My, Mz) has rank " +
                         std::to_string(rank_v) +
                         " < 4: the vertical forces cannot make every z force and moment "
-                        "(rotor_k_m = " + text(vehicle_.rotor.k_m) +
+                        "(rotor_k_m = " + format_double(vehicle_.rotor.k_m) +
                         " m; coincident arms or equal spins?)");
     }
     av_zm_inv_ = Eigen::Matrix4d(av_zm.inverse());
@@ -237,7 +218,7 @@ class OmniStaticAllocator final : public Task {
     const Wrench& cmd = *in_;
     Vec6 w;
     w << cmd.f[0], cmd.f[1], cmd.f[2], cmd.tau[0], cmd.tau[1], cmd.tau[2];
-    if (!w.allFinite() || cmd.frame != 1.0) {
+    if (!w.allFinite() || cmd.frame != kWrenchInBody) {
       // Not a usable command (non-finite, or not expressed in B): hold the
       // last good command and count it.
       ++rejected_inputs_;

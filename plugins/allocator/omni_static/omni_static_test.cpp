@@ -18,7 +18,7 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniquad/vehicle.hpp"
 
 namespace omniexec {
@@ -27,8 +27,8 @@ namespace {
 using omniquad::kRotors;
 using omniquad::Vec4;
 using omniquad::Vec6;
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 // Wrench reproduction: wrenches of ~25 N through a few 4x4 products, sqrt,
 // atan2, cos and sin: rounding is ~1e-14; kTol leaves four orders of room.
@@ -399,7 +399,7 @@ TEST(OmniStatic, RefusesBadParameters) {
   e = config_error("{k_yaw: -0.1}");
   expect_contains(e, "-0.1 is outside [0, 1] (parameter 'k_yaw' of plugin omni_static");
   e = config_error("{mode: lsq}");
-  expect_contains(e, "mode = 'lsq' is not one of damped, damped_lsq, pinv");
+  expect_contains(e, "'lsq' is not one of damped, damped_lsq, pinv (parameter 'mode' of plugin omni_static)");
   // Vehicles the allocator cannot serve: no drag (k_m = 0) or equal spins
   // leave the vertical forces without yaw.
   e = config_error("{rotor_k_m: 0}");

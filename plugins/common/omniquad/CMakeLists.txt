@@ -7,7 +7,7 @@
 # actuators.cpp joins when it exists (CONFIGURE_DEPENDS: checked again at
 # every build, so adding the file needs no manual re-configure).
 file(GLOB OMNIQUAD_ACTUATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/actuators.cpp)
-add_library(omniquad_model STATIC vehicle.cpp contact.cpp plugin_util.cpp plant_interface.cpp ${OMNIQUAD_ACTUATOR_SOURCES})
+add_library(omniquad_model STATIC vehicle.cpp contact.cpp plant_interface.cpp ${OMNIQUAD_ACTUATOR_SOURCES})
 # Hidden symbols: each plugin keeps its own copy private (nothing of it is
 # exported from the plugin's shared library).
 set_target_properties(omniquad_model PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -19,7 +19,7 @@ namespace {
 
 void require_positive(double v, const char* name, const char* unit) {
   if (!(v > 0.0) || !std::isfinite(v))
-    refuse(std::string(name) + " = " + text(v) + " " + unit + " must be finite and > 0");
+    refuse(std::string(name) + " = " + format_double(v) + " " + unit + " must be finite and > 0");
 }
 
 // Clamp that maps NaN to lo (callers filter non-finite commands first).
@@ -33,10 +33,10 @@ double clip(double v, double lo, double hi) noexcept {
 
 void RotorModel::configure(const RotorParams& p) {
   if (!std::isfinite(p.omega_min) || p.omega_min < 0.0)
-    refuse("rotor.omega_min = " + text(p.omega_min) + " rad/s must be finite and >= 0");
+    refuse("rotor.omega_min = " + format_double(p.omega_min) + " rad/s must be finite and >= 0");
   if (!std::isfinite(p.omega_max) || p.omega_max < p.omega_min)
-    refuse("rotor.omega_max = " + text(p.omega_max) + " rad/s must be finite and >= " +
-           "rotor.omega_min = " + text(p.omega_min) + " rad/s");
+    refuse("rotor.omega_max = " + format_double(p.omega_max) + " rad/s must be finite and >= " +
+           "rotor.omega_min = " + format_double(p.omega_min) + " rad/s");
   require_positive(p.tau_up, "rotor.tau_up", "s");
   require_positive(p.tau_down, "rotor.tau_down", "s");
   params_ = p;
@@ -83,12 +83,12 @@ void RotorModel::advance(double t_next) noexcept {
 
 void ServoModel::configure(const ServoParams& p, double base_period) {
   if (!std::isfinite(p.alpha_min) || !std::isfinite(p.alpha_max) || p.alpha_min > p.alpha_max)
-    refuse("servo.alpha_min = " + text(p.alpha_min) + " rad, servo.alpha_max = " +
-           text(p.alpha_max) + " rad: need finite alpha_min <= alpha_max");
+    refuse("servo.alpha_min = " + format_double(p.alpha_min) + " rad, servo.alpha_max = " +
+           format_double(p.alpha_max) + " rad: need finite alpha_min <= alpha_max");
   if (!std::isfinite(p.dead_time) || p.dead_time < 0.0)
-    refuse("servo.dead_time = " + text(p.dead_time) + " s must be finite and >= 0");
+    refuse("servo.dead_time = " + format_double(p.dead_time) + " s must be finite and >= 0");
   if (!(p.rate_limit > 0.0))  // +inf is allowed: no rate limit
-    refuse("servo.rate_limit = " + text(p.rate_limit) + " rad/s must be > 0 (inf: no limit)");
+    refuse("servo.rate_limit = " + format_double(p.rate_limit) + " rad/s must be > 0 (inf: no limit)");
   require_positive(p.time_constant, "servo.time_constant", "s");
   require_positive(base_period, "servo base period", "s");
 
@@ -97,10 +97,10 @@ void ServoModel::configure(const ServoParams& p, double base_period) {
   const double n = p.dead_time / base_period;
   const double m = std::floor(n + 1e-9);
   if (m + 2.0 > static_cast<double>(kMaxDelaySamples)) {
-    refuse("servo.dead_time = " + text(p.dead_time) + " s needs a delay line of " +
-           text(m + 2.0) + " samples at the base period " + text(base_period) +
+    refuse("servo.dead_time = " + format_double(p.dead_time) + " s needs a delay line of " +
+           format_double(m + 2.0) + " samples at the base period " + format_double(base_period) +
            " s; at most " + std::to_string(kMaxDelaySamples) + " are allowed (dead_time < " +
-           text((kMaxDelaySamples - 1) * base_period) + " s)");
+           format_double((kMaxDelaySamples - 1) * base_period) + " s)");
   }
   params_ = p;
   period_ = base_period;

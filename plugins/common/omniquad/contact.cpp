@@ -11,7 +11,7 @@
 #include <span>
 #include <string>
 
-#include "omniquad/plugin_util.hpp"  // text()
+#include "omniquad/plugin_util.hpp"  // format_double()
 
 namespace omniquad {
 namespace {
@@ -40,7 +40,7 @@ Vec3 read_vec3(const Params& p, const char* name, const char* unit) {
   }
   for (std::size_t i = 0; i < 3; ++i) {
     if (!std::isfinite(a[i])) {
-      throw ConfigError(std::string(name) + " = " + with_unit(text(a), unit) + ": element " +
+      throw ConfigError(std::string(name) + " = " + with_unit(format_doubles(a), unit) + ": element " +
                         std::to_string(i) + " is not finite" + from(p, name));
     }
   }
@@ -52,8 +52,8 @@ double read_at_least(const Params& p, const char* name, const char* unit, double
   const double v = p.get_double(name);
   const bool ok = std::isfinite(v) && (strict ? v > lo : v >= lo);
   if (!ok) {
-    throw ConfigError(std::string(name) + " = " + with_unit(text(v), unit) + " must be finite and " +
-                      (strict ? "> " : ">= ") + text(lo) + from(p, name));
+    throw ConfigError(std::string(name) + " = " + with_unit(format_double(v), unit) + " must be finite and " +
+                      (strict ? "> " : ">= ") + format_double(lo) + from(p, name));
   }
   return v;
 }
@@ -94,15 +94,15 @@ ContactParams read_contact_params(const Params& p) {
   const double norm = n.norm();
   if (!(norm > kMinNormalNorm) || !std::isfinite(norm)) {
     const double a[3] = {n[0], n[1], n[2]};
-    throw ConfigError("wall_normal = " + text(std::span<const double>(a, 3)) + " has norm " +
-                      text(norm) + ": not a direction" + from(p, "wall_normal"));
+    throw ConfigError("wall_normal = " + format_doubles(a, 3) + " has norm " +
+                      format_double(norm) + ": not a direction" + from(p, "wall_normal"));
   }
   c.normal_W = n / norm;
   c.stiffness = read_at_least(p, "contact_stiffness", "N/m^e", 0.0, true);
   c.damping = read_at_least(p, "contact_damping", "N s/m^(e+1)", 0.0, false);
   c.exponent = read_at_least(p, "contact_exponent", "", 1.0, false);
   if (c.exponent > 3.0) {
-    throw ConfigError("contact_exponent = " + text(c.exponent) + " must be in [1, 3]" +
+    throw ConfigError("contact_exponent = " + format_double(c.exponent) + " must be in [1, 3]" +
                       from(p, "contact_exponent"));
   }
   c.friction = read_at_least(p, "contact_friction", "", 0.0, false);

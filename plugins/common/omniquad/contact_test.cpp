@@ -327,6 +327,7 @@ class RawParams final : public omniexec::Params {
   std::span<const double> get_array(std::string_view n) const override {
     return n == "wall_point" ? std::span<const double>(point) : std::span<const double>(normal_);
   }
+  std::size_t get_choice(std::string_view) const override { throw ConfigError("no choices"); }
   std::string where(std::string_view) const override { return "raw"; }
 
  private:

@@ -20,22 +20,22 @@ void declare_plant_interface(omniexec::PluginSpec& spec) {
   declare_vehicle_params(spec, kAll);
   spec.param_double("gravity", 9.81).unit("m/s^2").range(0.0, 1000.0)
       .doc("gravitational acceleration g along -z of W; 0 = none");
-  spec.param_array("drag_translational", {0.0, 0.0, 0.0}).unit("N s/m").range(0.0, kInf)
+  spec.param_array("drag_translational", {0.0, 0.0, 0.0}).unit("N s/m").nonnegative()
       .doc("linear aerodynamic drag D_t per B axis: f_drag_B = -D_t R_WB^T v_WB_W");
-  spec.param_array("drag_rotational", {0.0, 0.0, 0.0}).unit("N m s/rad").range(0.0, kInf)
+  spec.param_array("drag_rotational", {0.0, 0.0, 0.0}).unit("N m s/rad").nonnegative()
       .doc("linear rotational drag D_r per B axis: tau_drag_B = -D_r w_WB_B");
   spec.param_bool("start_at_hover", true)
       .doc("start the rotors at the hover speed sqrt(m g / (4 k_f)) and the tilts at 0; "
            "false: at the actuator command present at activation (zeros before the "
            "allocator has run)");
   declare_contact_params(spec);
-  spec.param_double("noise_position", 0.0).unit("m").range(0.0, kInf)
+  spec.param_double("noise_position", 0.0).unit("m").nonnegative()
       .doc("standard deviation of the noise on p_WB of `state`, per axis of W");
   spec.param_double("noise_attitude", 0.0).unit("rad").range(0.0, 1.0)
       .doc("standard deviation of a small rotation applied to q_WB of `state`, per axis of B");
-  spec.param_double("noise_velocity", 0.0).unit("m/s").range(0.0, kInf)
+  spec.param_double("noise_velocity", 0.0).unit("m/s").nonnegative()
       .doc("standard deviation of the noise on v_WB_W of `state`, per axis of W");
-  spec.param_double("noise_angular_rate", 0.0).unit("rad/s").range(0.0, kInf)
+  spec.param_double("noise_angular_rate", 0.0).unit("rad/s").nonnegative()
       .doc("standard deviation of the noise on w_WB_B of `state`, per axis of B");
   spec.input<ActuatorCommand>(
       "actuator_cmd",
@@ -102,20 +102,20 @@ void PlantOutputs::write(const omniexec::State& s, const ActuatorModels& actuato
     truth->f[i] = f_B[i];
     truth->tau[i] = tau_B[i];
   }
-  contact->frame = 0.0;  // W
-  truth->frame = 1.0;    // B
+  contact->frame = omniexec::kWrenchInWorld;
+  truth->frame = omniexec::kWrenchInBody;
   normal_force->value = c.normal_force;
   penetration->value = c.penetration;
 }
 
 DragAndNoise read_drag_and_noise(const omniexec::Params& params) {
   DragAndNoise d;
-  d.drag_translational = read_nonneg3(params, "drag_translational", "N s/m");
-  d.drag_rotational = read_nonneg3(params, "drag_rotational", "N m s/rad");
-  d.noise.position = read_nonneg_double(params, "noise_position", "m");
-  d.noise.attitude = read_nonneg_double(params, "noise_attitude", "rad");
-  d.noise.velocity = read_nonneg_double(params, "noise_velocity", "m/s");
-  d.noise.angular_rate = read_nonneg_double(params, "noise_angular_rate", "rad/s");
+  d.drag_translational = read3(params, "drag_translational");
+  d.drag_rotational = read3(params, "drag_rotational");
+  d.noise.position = params.get_double("noise_position");
+  d.noise.attitude = params.get_double("noise_attitude");
+  d.noise.velocity = params.get_double("noise_velocity");
+  d.noise.angular_rate = params.get_double("noise_angular_rate");
   return d;
 }
 

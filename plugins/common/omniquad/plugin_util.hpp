@@ -9,14 +9,13 @@
 #include <span>
 #include <string>
 
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 
 namespace omniquad {
 
-/// Shortest text that reads back as v (for error messages).
-std::string text(double v);
-/// "[a, b, c]" of the shortest texts.
-std::string text(std::span<const double> v);
+using omniexec::format_double;
+using omniexec::format_doubles;
 
 /// Unit quaternion (w, x, y, z) -> rotation matrix R. False when the
 /// quaternion is not finite or far from unit length (norm outside [0.5, 2]);
@@ -52,66 +51,41 @@ inline bool state_and_reference(const omniexec::State& x, const omniexec::Refere
          rotation_from(x.q_WB, R_WB) && rotation_from(r.q_WB, R_ref);
 }
 
+/// A wrench as written, in its own frame: f, tau and whether it is in B.
+/// False (and zero, in W) for a non-finite component or an unknown frame
+/// code: such an input is no wrench. Real-time safe.
+inline bool wrench_as_given(const omniexec::Wrench& w, Eigen::Vector3d& f, Eigen::Vector3d& tau,
+                            bool& in_body) noexcept {
+  if (!finite3(w.f) || !finite3(w.tau) || !omniexec::valid_wrench_frame(w.frame)) {
+    f.setZero();
+    tau.setZero();
+    in_body = false;
+    return false;
+  }
+  f = Eigen::Vector3d(w.f[0], w.f[1], w.f[2]);
+  tau = Eigen::Vector3d(w.tau[0], w.tau[1], w.tau[2]);
+  in_body = w.frame == omniexec::kWrenchInBody;
+  return true;
+}
+
 /// A wrench expressed in B (rotating one given in W by R_BW); false for a
 /// non-finite wrench or an unknown frame code. Real-time safe.
 inline bool wrench_in_body(const omniexec::Wrench& w, const Eigen::Matrix3d& R_BW,
                            Eigen::Vector3d& f_B, Eigen::Vector3d& tau_B) noexcept {
-  if (!finite3(w.f) || !finite3(w.tau) || !(w.frame == 0.0 || w.frame == 1.0)) return false;
-  f_B = Eigen::Vector3d(w.f[0], w.f[1], w.f[2]);
-  tau_B = Eigen::Vector3d(w.tau[0], w.tau[1], w.tau[2]);
-  if (w.frame == 0.0) {  // given in W: express in B
+  bool in_body = false;
+  if (!wrench_as_given(w, f_B, tau_B, in_body)) return false;
+  if (!in_body) {  // given in W: express in B
     f_B = R_BW * f_B;
     tau_B = R_BW * tau_B;
   }
   return true;
 }
 
-/// A declared double parameter, finite and >= 0; throws
-/// omniexec::ConfigError "name = v unit must be finite and >= 0".
-inline double read_nonneg_double(const omniexec::Params& params, const char* name, const char* unit) {
-  const double v = params.get_double(name);
-  if (!std::isfinite(v) || v < 0.0) {
-    throw omniexec::ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be finite and >= 0");
-  }
-  return v;
-}
-
-/// A declared array parameter of 3 finite entries >= 0, with the unit in the
-/// message: "name[i] = v unit must be finite and >= 0".
-inline Eigen::Vector3d read_nonneg3(const omniexec::Params& params, const char* name, const char* unit) {
+/// A declared array parameter of 3 values (its declaration fixes the size
+/// and the range; the executive checked them), as a vector.
+inline Eigen::Vector3d read3(const omniexec::Params& params, const char* name) {
   const std::span<const double> a = params.get_array(name);
-  if (a.size() != 3) {
-    throw omniexec::ConfigError(std::string(name) + " has " + std::to_string(a.size()) + " values, expected 3");
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (!std::isfinite(a[i]) || a[i] < 0.0) {
-      throw omniexec::ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " + text(a[i]) + " " +
-                                  unit + " must be finite and >= 0");
-    }
-  }
   return Eigen::Vector3d(a[0], a[1], a[2]);
-}
-
-/// A declared array parameter of exactly N finite entries >= 0; throws
-/// omniexec::ConfigError naming the parameter, the entry and the value.
-/// `axes` names the entries for the message, e.g. "x, y, z".
-template <int N>
-Eigen::Matrix<double, N, 1> read_nonneg(const omniexec::Params& params, const char* name,
-                                        const char* axes) {
-  const std::span<const double> g = params.get_array(name);
-  if (g.size() != static_cast<std::size_t>(N)) {
-    throw omniexec::ConfigError(std::string(name) + " has " + std::to_string(g.size()) +
-                                " values, expected " + std::to_string(N) + " (" + axes + ")");
-  }
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) {
-    if (!std::isfinite(g[static_cast<std::size_t>(i)]) || g[static_cast<std::size_t>(i)] < 0.0) {
-      throw omniexec::ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " +
-                                  text(g[static_cast<std::size_t>(i)]) + " must be finite and >= 0");
-    }
-    v[i] = g[static_cast<std::size_t>(i)];
-  }
-  return v;
 }
 
 }  // namespace omniquad

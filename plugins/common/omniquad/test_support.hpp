@@ -12,7 +12,7 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniquad::test {
 
@@ -48,8 +48,8 @@ inline VehicleNumbers vehicle() {
 }
 
 /// Harness options reading the real vehicle file, at `rate_hz` (0 = base).
-inline omniexec::testing::HarnessOptions options(double rate_hz = 0.0) {
-  omniexec::testing::HarnessOptions o;
+inline omniexec::HarnessOptions options(double rate_hz = 0.0) {
+  omniexec::HarnessOptions o;
   o.vehicle_file = kVehicleFile;
   o.rate_hz = rate_hz;
   return o;
@@ -59,7 +59,7 @@ inline omniexec::testing::HarnessOptions options(double rate_hz = 0.0) {
 inline std::string config_error(const std::string& plugin, const std::string& params_yaml,
                                 double rate_hz = 0.0) {
   try {
-    omniexec::testing::PluginHarness h(plugin, params_yaml, options(rate_hz));
+    omniexec::PluginHarness h(plugin, params_yaml, options(rate_hz));
     h.configure();
   } catch (const omniexec::ConfigError& e) {
     return e.what();

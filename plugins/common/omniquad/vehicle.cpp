@@ -29,70 +29,22 @@ constexpr double kTriangleSlop = 1e-12;
 /// " (vehicle scenarios/vehicles/omniquad.yaml:28:14)" and the like.
 std::string from(const Params& p, const char* name) { return " (" + p.where(name) + ")"; }
 
-double read_finite(const Params& p, const char* name, const char* unit) {
-  const double v = p.get_double(name);
-  if (!std::isfinite(v)) {
-    throw ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be finite" +
-                      from(p, name));
-  }
-  return v;
-}
-
-double read_positive(const Params& p, const char* name, const char* unit) {
-  const double v = read_finite(p, name, unit);
-  if (!(v > 0.0)) {
-    throw ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be > 0" +
-                      from(p, name));
-  }
-  return v;
-}
-
-double read_non_negative(const Params& p, const char* name, const char* unit) {
-  const double v = read_finite(p, name, unit);
-  if (!(v >= 0.0)) {
-    throw ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be >= 0" +
-                      from(p, name));
-  }
-  return v;
-}
-
-std::span<const double> read_array(const Params& p, const char* name, std::size_t n) {
-  const std::span<const double> a = p.get_array(name);
-  if (a.size() != n) {
-    throw ConfigError(std::string(name) + " has " + std::to_string(a.size()) +
-                      " values, expected " + std::to_string(n) + from(p, name));
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(a[i])) {
-      throw ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " + text(a[i]) +
-                        " must be finite" + from(p, name));
-    }
-  }
-  return a;
-}
-
-/// A diagonal inertia (principal moments) must be positive and satisfy the
-/// triangle inequality I_a + I_b >= I_c for every permutation; otherwise no
-/// mass distribution has it and physics engines refuse it.
+/// A diagonal inertia (principal moments, each > 0 by its declaration) must
+/// satisfy the triangle inequality I_a + I_b >= I_c for every permutation;
+/// otherwise no mass distribution has it and physics engines refuse it.
 Vec3 read_inertia(const Params& p, const char* name) {
-  const std::span<const double> a = read_array(p, name, 3);
+  const std::span<const double> a = p.get_array(name);
   const Vec3 j(a[0], a[1], a[2]);
-  for (int i = 0; i < 3; ++i) {
-    if (!(j[i] > 0.0)) {
-      throw ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " + text(j[i]) +
-                        " kg m^2 must be > 0" + from(p, name));
-    }
-  }
   static constexpr const char* kAxis[3] = {"[0]", "[1]", "[2]"};
   for (int c = 0; c < 3; ++c) {
     const int a0 = (c + 1) % 3;
     const int b0 = (c + 2) % 3;
     const double sum = j[a0] + j[b0];
     if (sum < j[c] * (1.0 - kTriangleSlop)) {
-      throw ConfigError(std::string(name) + " = " + text(a) +
+      throw ConfigError(std::string(name) + " = " + format_doubles(a) +
                         " kg m^2 breaks the triangle inequality: " + name + kAxis[a0] + " + " +
-                        name + kAxis[b0] + " = " + text(sum) + " < " + name + kAxis[c] + " = " +
-                        text(j[c]) + " (no mass distribution has these principal moments)" +
+                        name + kAxis[b0] + " = " + format_double(sum) + " < " + name + kAxis[c] + " = " +
+                        format_double(j[c]) + " (no mass distribution has these principal moments)" +
                         from(p, name));
     }
   }
@@ -155,22 +107,27 @@ Mat3 VehicleParams::total_inertia() const {
 
 // -------------------------------------------------------------- parameters
 
+RigidBody rigid_body(const Params& params) {
+  const VehicleParams v = read_vehicle_params(params, kMassProperties);
+  return RigidBody{v.total_mass(), v.total_inertia()};
+}
+
 void declare_vehicle_params(PluginSpec& spec, unsigned groups) {
   const VehicleParams d;  // the defaults, equal to scenarios/vehicles/omniquad.yaml
   if (groups & kMassProperties) {
-    spec.param_double("body_mass", d.body_mass).unit("kg").range(0.0, 1000.0).vehicle("body.mass")
+    spec.param_double("body_mass", d.body_mass).unit("kg").range(0.0, 1000.0).greater_than(0.0).vehicle("body.mass")
         .doc("mass of the base (frame, battery, electronics) without the arm groups, > 0");
     spec.param_array("body_inertia", {d.body_inertia[0], d.body_inertia[1], d.body_inertia[2]})
-        .unit("kg m^2").range(0.0, 1000.0).vehicle("body.inertia")
+        .unit("kg m^2").range(0.0, 1000.0).greater_than(0.0).vehicle("body.inertia")
         .doc("base inertia, diagonal (x, y, z of B) about the CoM; > 0, triangle inequality");
-    spec.param_double("arm_group_mass", d.arm_group_mass).unit("kg").range(0.0, 100.0)
+    spec.param_double("arm_group_mass", d.arm_group_mass).unit("kg").range(0.0, 100.0).greater_than(0.0)
         .vehicle("arm_group.mass").doc("mass of one arm group (servo, motor, propeller), > 0");
     spec.param_double("arm_group_com", d.arm_group_com).unit("m").range(0.0, 10.0)
         .vehicle("arm_group.com_distance")
         .doc("distance of an arm group's centre of mass from the body origin, along its arm");
     spec.param_array("arm_group_inertia",
                      {d.arm_group_inertia[0], d.arm_group_inertia[1], d.arm_group_inertia[2]})
-        .unit("kg m^2").range(0.0, 100.0).vehicle("arm_group.inertia")
+        .unit("kg m^2").range(0.0, 100.0).greater_than(0.0).vehicle("arm_group.inertia")
         .doc("arm group inertia about its CoM, diagonal in arm axes (along the arm = tilt axis, "
              "across, up); > 0, triangle inequality");
   }
@@ -178,7 +135,7 @@ void declare_vehicle_params(PluginSpec& spec, unsigned groups) {
     spec.param_array("arm_angles_deg", {45.0, -45.0, -135.0, 135.0}).unit("deg")
         .range(-360.0, 360.0)
         .vehicle("arms.angles_deg").doc("arm direction theta_i about z of B, arm i = 0..3");
-    spec.param_double("arm_length", d.arm_length).unit("m").range(0.0, 10.0).vehicle("arms.length")
+    spec.param_double("arm_length", d.arm_length).unit("m").range(0.0, 10.0).greater_than(0.0).vehicle("arms.length")
         .doc("distance r of each rotor centre from the body origin, > 0");
     spec.param_array("arm_spin", {d.spin[0], d.spin[1], d.spin[2], d.spin[3]}).unit("1")
         .range(-1.0, 1.0).vehicle("arms.spin")
@@ -186,17 +143,17 @@ void declare_vehicle_params(PluginSpec& spec, unsigned groups) {
   }
   if (groups & kRotor) {
     const RotorParams& r = d.rotor;
-    spec.param_double("rotor_k_f", r.k_f).unit("N s^2/rad^2").range(0.0, 1.0).vehicle("rotor.k_f")
+    spec.param_double("rotor_k_f", r.k_f).unit("N s^2/rad^2").range(0.0, 1.0).greater_than(0.0).vehicle("rotor.k_f")
         .doc("thrust constant: f_i = k_f omega_i^2, > 0");
     spec.param_double("rotor_k_m", r.k_m).unit("m").range(0.0, 1.0).vehicle("rotor.k_m")
         .doc("drag torque constant: |drag torque| = k_m f_i");
     spec.param_double("rotor_omega_min", r.omega_min).unit("rad/s").range(0.0, 1e5)
         .vehicle("rotor.omega_min").doc("lowest rotor speed, < rotor_omega_max");
-    spec.param_double("rotor_omega_max", r.omega_max).unit("rad/s").range(0.0, 1e5)
+    spec.param_double("rotor_omega_max", r.omega_max).unit("rad/s").range(0.0, 1e5).greater_than(0.0)
         .vehicle("rotor.omega_max").doc("highest rotor speed");
-    spec.param_double("rotor_tau_up", r.tau_up).unit("s").range(0.0, 10.0).vehicle("rotor.tau_up")
+    spec.param_double("rotor_tau_up", r.tau_up).unit("s").range(0.0, 10.0).greater_than(0.0).vehicle("rotor.tau_up")
         .doc("rotor speed first-order time constant while speeding up, > 0");
-    spec.param_double("rotor_tau_down", r.tau_down).unit("s").range(0.0, 10.0)
+    spec.param_double("rotor_tau_down", r.tau_down).unit("s").range(0.0, 10.0).greater_than(0.0)
         .vehicle("rotor.tau_down")
         .doc("rotor speed first-order time constant while slowing down, > 0");
   }
@@ -208,31 +165,34 @@ void declare_vehicle_params(PluginSpec& spec, unsigned groups) {
         .vehicle("servo.alpha_max").doc("highest tilt angle");
     spec.param_double("servo_dead_time", s.dead_time).unit("s").range(0.0, 1.0)
         .vehicle("servo.dead_time").doc("servo dead time (transport delay), >= 0");
-    spec.param_double("servo_rate_limit", s.rate_limit).unit("rad/s").range(0.0, 1000.0)
+    spec.param_double("servo_rate_limit", s.rate_limit).unit("rad/s").range(0.0, 1000.0).greater_than(0.0)
         .vehicle("servo.rate_limit").doc("servo slew rate limit, > 0");
-    spec.param_double("servo_time_constant", s.time_constant).unit("s").range(0.0, 10.0)
+    spec.param_double("servo_time_constant", s.time_constant).unit("s").range(0.0, 10.0).greater_than(0.0)
         .vehicle("servo.time_constant").doc("servo first-order lag after the rate limit, > 0");
   }
 }
 
+// Each value meets its declaration (declare_vehicle_params: sizes, ranges,
+// > 0 where a quantity must be), checked by the executive before any
+// plugin reads it; what is left here is how values go together.
 VehicleParams read_vehicle_params(const Params& p, unsigned groups) {
   VehicleParams v;
   if (groups & kMassProperties) {
-    v.body_mass = read_positive(p, "body_mass", "kg");
+    v.body_mass = p.get_double("body_mass");
     v.body_inertia = read_inertia(p, "body_inertia");
-    v.arm_group_mass = read_positive(p, "arm_group_mass", "kg");
-    v.arm_group_com = read_non_negative(p, "arm_group_com", "m");
+    v.arm_group_mass = p.get_double("arm_group_mass");
+    v.arm_group_com = p.get_double("arm_group_com");
     v.arm_group_inertia = read_inertia(p, "arm_group_inertia");
   }
   if (groups & kGeometry) {
-    const std::span<const double> deg = read_array(p, "arm_angles_deg", kRotors);
+    const std::span<const double> deg = p.get_array("arm_angles_deg");
     for (int i = 0; i < kRotors; ++i) v.arm_angle[i] = deg[i] * kDegToRad;
-    v.arm_length = read_positive(p, "arm_length", "m");
-    const std::span<const double> spin = read_array(p, "arm_spin", kRotors);
+    v.arm_length = p.get_double("arm_length");
+    const std::span<const double> spin = p.get_array("arm_spin");
     for (int i = 0; i < kRotors; ++i) {
       if (spin[i] != 1.0 && spin[i] != -1.0) {
-        throw ConfigError("arm_spin[" + std::to_string(i) + "] = " + text(spin[i]) +
-                          " must be +1 or -1 (arm_spin = " + text(spin) + ")" +
+        throw ConfigError("arm_spin[" + std::to_string(i) + "] = " + format_double(spin[i]) +
+                          " must be +1 or -1 (arm_spin = " + format_doubles(spin) + ")" +
                           from(p, "arm_spin"));
       }
       v.spin[i] = spin[i];
@@ -240,30 +200,30 @@ VehicleParams read_vehicle_params(const Params& p, unsigned groups) {
   }
   if (groups & kRotor) {
     RotorParams& r = v.rotor;
-    r.k_f = read_positive(p, "rotor_k_f", "N s^2/rad^2");
-    r.k_m = read_non_negative(p, "rotor_k_m", "m");
-    r.omega_min = read_non_negative(p, "rotor_omega_min", "rad/s");
-    r.omega_max = read_positive(p, "rotor_omega_max", "rad/s");
+    r.k_f = p.get_double("rotor_k_f");
+    r.k_m = p.get_double("rotor_k_m");
+    r.omega_min = p.get_double("rotor_omega_min");
+    r.omega_max = p.get_double("rotor_omega_max");
     if (!(r.omega_min < r.omega_max)) {
-      throw ConfigError("rotor_omega_min = " + text(r.omega_min) +
-                        " rad/s must be < rotor_omega_max = " + text(r.omega_max) + " rad/s" +
+      throw ConfigError("rotor_omega_min = " + format_double(r.omega_min) +
+                        " rad/s must be < rotor_omega_max = " + format_double(r.omega_max) + " rad/s" +
                         from(p, "rotor_omega_min"));
     }
-    r.tau_up = read_positive(p, "rotor_tau_up", "s");
-    r.tau_down = read_positive(p, "rotor_tau_down", "s");
+    r.tau_up = p.get_double("rotor_tau_up");
+    r.tau_down = p.get_double("rotor_tau_down");
   }
   if (groups & kServo) {
     ServoParams& s = v.servo;
-    s.alpha_min = read_finite(p, "servo_alpha_min", "rad");
-    s.alpha_max = read_finite(p, "servo_alpha_max", "rad");
+    s.alpha_min = p.get_double("servo_alpha_min");
+    s.alpha_max = p.get_double("servo_alpha_max");
     if (!(s.alpha_min < s.alpha_max)) {
-      throw ConfigError("servo_alpha_min = " + text(s.alpha_min) +
-                        " rad must be < servo_alpha_max = " + text(s.alpha_max) + " rad" +
+      throw ConfigError("servo_alpha_min = " + format_double(s.alpha_min) +
+                        " rad must be < servo_alpha_max = " + format_double(s.alpha_max) + " rad" +
                         from(p, "servo_alpha_min"));
     }
-    s.dead_time = read_non_negative(p, "servo_dead_time", "s");
-    s.rate_limit = read_positive(p, "servo_rate_limit", "rad/s");
-    s.time_constant = read_positive(p, "servo_time_constant", "s");
+    s.dead_time = p.get_double("servo_dead_time");
+    s.rate_limit = p.get_double("servo_rate_limit");
+    s.time_constant = p.get_double("servo_time_constant");
   }
   return v;
 }

@@ -115,6 +115,14 @@ enum ParamGroups : unsigned {
   kAll = 0xfu,
 };
 
+/// The vehicle as one rigid body, tilts at zero: total mass [kg] and inertia
+/// about the body origin [kg m^2], in B. From the kMassProperties parameters.
+struct RigidBody {
+  double mass = 0;
+  Mat3 inertia = Mat3::Zero();
+};
+RigidBody rigid_body(const omniexec::Params& params);
+
 /// Declare the vehicle parameters of `groups` on a plugin, each with its
 /// unit, range, default and vehicle-file key (e.g. parameter "rotor_k_f"
 /// with vehicle key "rotor.k_f"). One declaration for every plugin.
@@ -130,9 +138,11 @@ enum ParamGroups : unsigned {
 ///                    servo_rate_limit, servo_time_constant (servo.*)
 void declare_vehicle_params(omniexec::PluginSpec& spec, unsigned groups = kAll);
 /// Read back what declare_vehicle_params declared (others keep defaults).
-/// Throws omniexec::ConfigError for inconsistent values (e.g. tau <= 0, an
-/// arm inertia that breaks the triangle inequality), naming the parameter,
-/// its value and where it came from.
+/// Each value has met its declaration already (the executive checks it);
+/// throws omniexec::ConfigError for values that do not go together (an
+/// inertia that breaks the triangle inequality, omega_min >= omega_max,
+/// alpha_min >= alpha_max, a spin other than +1 or -1), naming the
+/// parameter, its value and where it came from.
 VehicleParams read_vehicle_params(const omniexec::Params& params, unsigned groups = kAll);
 
 /// The static allocation matrices (DESIGN "Control allocation", Kamel et al.

@@ -52,7 +52,9 @@ std::string refusal(const std::string& overrides) {
   static const PluginSpec spec = all_params();
   try {
     read_vehicle_params(validate(spec, overrides), kAll);
-  } catch (const ConfigError& e) {
+  } catch (const ConfigError& e) {  // values that do not go together (the reader)
+    return e.what();
+  } catch (const omniexec::ScenarioError& e) {  // a value outside its declaration (the validator)
     return e.what();
   }
   return "<no error>";
@@ -319,11 +321,12 @@ TEST(Vehicle, SignConventions) {
 
 TEST(Vehicle, Refusals) {
   EXPECT_EQ(refusal("{}"), "<no error>");
+  // Declared constraints: refused by the validator, at the value's place.
   std::string e = refusal("{body_mass: 0}");
-  expect_contains(e, "body_mass = 0 kg must be > 0");
-  expect_contains(e, "(params:");  // where the value came from
+  expect_contains(e, "params:1:13: params.body_mass: 0 is outside (0, 1000] (parameter 'body_mass' of plugin "
+                     "vehicle_test, unit kg)");
   e = refusal("{arm_group_mass: 0}");
-  expect_contains(e, "arm_group_mass = 0 kg must be > 0");
+  expect_contains(e, "params.arm_group_mass: 0 is outside (0, 100]");
   e = refusal("{body_inertia: [0.01, 0.02, 0.5]}");
   expect_contains(e, "body_inertia = [0.01, 0.02, 0.5] kg m^2 breaks the triangle inequality");
   expect_contains(e, "body_inertia[0] + body_inertia[1] = 0.03 < body_inertia[2] = 0.5");
@@ -332,27 +335,30 @@ TEST(Vehicle, Refusals) {
   expect_contains(e, "arm_group_inertia = [0.00018, 0.0017, 0.0015] kg m^2 breaks the triangle");
   expect_contains(e, "arm_group_inertia[2] + arm_group_inertia[0]");
   e = refusal("{arm_group_inertia: [0, 1e-3, 1e-3]}");
-  expect_contains(e, "arm_group_inertia[0] = 0 kg m^2 must be > 0");
+  expect_contains(e, "params.arm_group_inertia[0]: 0 is outside (0, 100]");
   e = refusal("{arm_spin: [1, -1, 0.5, -1]}");
   expect_contains(e, "arm_spin[2] = 0.5 must be +1 or -1 (arm_spin = [1, -1, 0.5, -1])");
   e = refusal("{arm_length: 0}");
-  expect_contains(e, "arm_length = 0 m must be > 0");
+  expect_contains(e, "params.arm_length: 0 is outside (0, 10]");
   e = refusal("{rotor_k_f: 0}");
-  expect_contains(e, "rotor_k_f = 0 N s^2/rad^2 must be > 0");
+  expect_contains(e, "params.rotor_k_f: 0 is outside (0, 1]");
   e = refusal("{rotor_omega_min: 3000}");
   expect_contains(e, "rotor_omega_min = 3000 rad/s must be < rotor_omega_max = 2199.17 rad/s");
   e = refusal("{rotor_omega_min: 100, rotor_omega_max: 100}");
   expect_contains(e, "rotor_omega_min = 100 rad/s must be < rotor_omega_max = 100 rad/s");
   e = refusal("{rotor_tau_up: 0}");
-  expect_contains(e, "rotor_tau_up = 0 s must be > 0");
+  expect_contains(e, "params.rotor_tau_up: 0 is outside (0, 10]");
   e = refusal("{rotor_tau_down: 0}");
-  expect_contains(e, "rotor_tau_down = 0 s must be > 0");
+  expect_contains(e, "params.rotor_tau_down: 0 is outside (0, 10]");
   e = refusal("{servo_alpha_min: 1, servo_alpha_max: 0.5}");
   expect_contains(e, "servo_alpha_min = 1 rad must be < servo_alpha_max = 0.5 rad");
   e = refusal("{servo_rate_limit: 0}");
-  expect_contains(e, "servo_rate_limit = 0 rad/s must be > 0");
+  expect_contains(e, "params.servo_rate_limit: 0 is outside (0, 1000]");
   e = refusal("{servo_time_constant: 0}");
-  expect_contains(e, "servo_time_constant = 0 s must be > 0");
+  expect_contains(e, "params.servo_time_constant: 0 is outside (0, 10]");
+  // Values that do not go together: refused by the reader, naming where.
+  e = refusal("{rotor_omega_min: 100, rotor_omega_max: 100}");
+  expect_contains(e, "(params:");
   // Zero dead time, zero drag and a zero arm-group offset are allowed.
   EXPECT_EQ(refusal("{servo_dead_time: 0, rotor_k_m: 0, arm_group_com: 0}"), "<no error>");
   // Out of the declared range: refused by the validator before reading.

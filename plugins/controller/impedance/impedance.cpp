@@ -56,11 +56,12 @@ using ConstMap3 = Eigen::Map<const Eigen::Vector3d>;
 using omniquad::all_finite;
 using omniquad::finite3;
 using omniquad::rotation_from;
-using omniquad::text;
+using omniquad::format_double;
 using omniquad::vee_of_difference;
 
 Vec6 read6(const Params& params, const char* name) {
-  return omniquad::read_nonneg<6>(params, name, "x, y, z, roll, pitch, yaw");
+  const std::span<const double> v = params.get_array(name);  // 6 values >= 0, declared
+  return Eigen::Map<const Vec6>(v.data());
 }
 
 class ImpedanceController final : public Task {
@@ -73,16 +74,16 @@ class ImpedanceController final : public Task {
     omniquad::declare_vehicle_params(spec, omniquad::kMassProperties);
     spec.param_array("virtual_inertia", {0.0, 0.0, 0.0, 0.0, 0.0, 0.0})
         .unit("kg (x, y, z), kg m^2 (roll, pitch, yaw)")
-        .range(0.0, kInf)
+        .nonnegative()
         .doc("diagonal of the virtual inertia M_v, body axes; 0 = the vehicle's own (m, or J_ii): "
              "M_v = M on that axis. Each nonzero entry must be >= 1/100 of the vehicle's");
     spec.param_array("damping", {12.6, 12.6, 12.6, 1.5, 1.8, 1.4})
         .unit("N s/m (x, y, z), N m s/rad (roll, pitch, yaw)")
-        .range(0.0, kInf)
+        .nonnegative()
         .doc("diagonal of the virtual damping D_v, body axes");
     spec.param_array("stiffness", {18.9, 18.9, 18.9, 6.0, 7.0, 4.0})
         .unit("N/m (x, y, z), N m/rad (roll, pitch, yaw)")
-        .range(0.0, kInf)
+        .nonnegative()
         .doc("diagonal of the virtual stiffness K_v, body axes");
     spec.param_bool("use_estimate", true)
         .doc("use wrench_est in (M M_v^-1 - I) tau_ext_hat; only matters when M_v != M and the "
@@ -100,19 +101,11 @@ class ImpedanceController final : public Task {
 
   /// Non-real-time. Throws ConfigError with the offending values.
   void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
-    const omniquad::VehicleParams vehicle =
-        omniquad::read_vehicle_params(params, omniquad::kMassProperties);
-    mass_ = vehicle.total_mass();
-    inertia_ = vehicle.total_inertia();
-    if (!std::isfinite(mass_) || !(mass_ > 0.0))
-      throw ConfigError("vehicle total mass = " + text(mass_) + " kg must be > 0");
-    if (!inertia_.allFinite() || !(inertia_.diagonal().minCoeff() > 0.0))
-      throw ConfigError("vehicle inertia diagonal (" + text(inertia_(0, 0)) + ", " +
-                        text(inertia_(1, 1)) + ", " + text(inertia_(2, 2)) +
-                        ") kg m^2 must be finite and > 0");
+    // Every value meets its declaration (the executive checked it).
+    const omniquad::RigidBody body = omniquad::rigid_body(params);
+    mass_ = body.mass;
+    inertia_ = body.inertia;
     gravity_ = params.get_double("gravity");
-    if (!std::isfinite(gravity_) || gravity_ < 0.0)
-      throw ConfigError("gravity = " + text(gravity_) + " m/s^2 must be finite and >= 0");
     damping_ = read6(params, "damping");
     stiffness_ = read6(params, "stiffness");
 
@@ -125,7 +118,7 @@ class ImpedanceController final : public Task {
         mv[i] = own[i];
       } else if (mv[i] < own[i] / kMaxInertiaRatio) {
         throw ConfigError("virtual_inertia[" + std::to_string(i) + "] (" + kAxis[i] + ") = " +
-                          text(mv[i]) + " is below 1/100 of the vehicle's " + text(own[i]) +
+                          format_double(mv[i]) + " is below 1/100 of the vehicle's " + format_double(own[i]) +
                           ": the gain M M_v^-1 would exceed 100");
       }
     }
@@ -213,7 +206,7 @@ class ImpedanceController final : public Task {
       out_->f[i] = f[i];
       out_->tau[i] = tau[i];
     }
-    out_->frame = 1.0;  // B
+    out_->frame = kWrenchInBody;
   }
 
   double mass_ = 0.0;                 // m [kg]

@@ -25,7 +25,7 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniquad/test_support.hpp"
 
 namespace omniexec {
@@ -34,8 +34,8 @@ namespace {
 using namespace omniquad::test;  // vehicle(), options(), rpy(), set3(), ...
 using Vehicle = omniquad::test::VehicleNumbers;
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
@@ -103,8 +103,8 @@ TEST(ImpedanceController, RefusesBadParameters) {
   expect_contains(e, "-9.81");
   e = config_error("{use_estimate: 3}");
   expect_contains(e, "use_estimate");
-  e = config_error("{body_mass: 0}");  // the shared vehicle parameters' own check
-  expect_contains(e, "body_mass = 0 kg must be > 0");
+  e = config_error("{body_mass: 0}");  // the shared vehicle parameters' declaration
+  expect_contains(e, "params.body_mass: 0 is outside (0, 1000]");
   EXPECT_EQ(config_error("{}"), "<no error>");
   EXPECT_EQ(config_error("{virtual_inertia: [1, 2, 3, 0.1, 0.2, 0.3], use_estimate: false}"),
             "<no error>");

@@ -44,19 +44,10 @@ using ConstMap3 = Eigen::Map<const Eigen::Vector3d>;
 using omniquad::all_finite;
 using omniquad::finite3;
 using omniquad::rotation_from;
-using omniquad::text;
+using omniquad::format_double;
 using omniquad::vee_of_difference;
 
-Vec3 read3(const Params& params, const char* name, const char* axes) {
-  return omniquad::read_nonneg<3>(params, name, axes);
-}
-
-double read_nonneg(const Params& params, const char* name, const char* unit) {
-  const double v = params.get_double(name);
-  if (!std::isfinite(v) || v < 0.0)
-    throw ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be finite and >= 0");
-  return v;
-}
+using omniquad::read3;
 
 class PdGeometricController final : public Task {
  public:
@@ -66,21 +57,21 @@ class PdGeometricController final : public Task {
         "geometric PD(+I) on SE(3) (Lee, Leok, McClamroch 2010), fully actuated: f_W = m (a_ref - "
         "Kp e_p - Kd e_v + g e_z), tau_B = -K_R e_R - K_w e_w + w x J w");
     omniquad::declare_vehicle_params(spec, omniquad::kMassProperties);
-    spec.param_array("kp", {9.0, 9.0, 9.0}).unit("1/s^2").range(0.0, kInf)
+    spec.param_array("kp", {9.0, 9.0, 9.0}).unit("1/s^2").nonnegative()
         .doc("position gain per axis of W (the force is m kp e_p)");
-    spec.param_array("kd", {6.0, 6.0, 6.0}).unit("1/s").range(0.0, kInf)
+    spec.param_array("kd", {6.0, 6.0, 6.0}).unit("1/s").nonnegative()
         .doc("velocity gain per axis of W (the force is m kd e_v)");
-    spec.param_array("ki", {0.0, 0.0, 0.0}).unit("1/s^3").range(0.0, kInf)
+    spec.param_array("ki", {0.0, 0.0, 0.0}).unit("1/s^3").nonnegative()
         .doc("position integral gain per axis of W (the integral force grows by m ki e_p dt)");
-    spec.param_double("integral_limit", 5.0).unit("N").range(0.0, kInf)
+    spec.param_double("integral_limit", 5.0).unit("N").nonnegative()
         .doc("clamp of the position integral force, per axis of W");
-    spec.param_array("k_R", {6.0, 7.0, 4.0}).unit("N m/rad").range(0.0, kInf)
+    spec.param_array("k_R", {6.0, 7.0, 4.0}).unit("N m/rad").nonnegative()
         .doc("attitude gain per body axis (roll, pitch, yaw)");
-    spec.param_array("k_w", {1.5, 1.8, 1.4}).unit("N m s/rad").range(0.0, kInf)
+    spec.param_array("k_w", {1.5, 1.8, 1.4}).unit("N m s/rad").nonnegative()
         .doc("angular-rate gain per body axis");
-    spec.param_array("ki_R", {0.0, 0.0, 0.0}).unit("N m/(rad s)").range(0.0, kInf)
+    spec.param_array("ki_R", {0.0, 0.0, 0.0}).unit("N m/(rad s)").nonnegative()
         .doc("attitude integral gain per body axis");
-    spec.param_double("attitude_integral_limit", 1.0).unit("N m").range(0.0, kInf)
+    spec.param_double("attitude_integral_limit", 1.0).unit("N m").nonnegative()
         .doc("clamp of the attitude integral torque, per body axis");
     spec.param_bool("use_estimate", false)
         .doc("subtract wrench_est (disturbance feed-forward) from the command; needs the input "
@@ -98,23 +89,19 @@ class PdGeometricController final : public Task {
 
   /// Non-real-time. Throws ConfigError with the offending values.
   void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
-    const omniquad::VehicleParams vehicle =
-        omniquad::read_vehicle_params(params, omniquad::kMassProperties);
-    mass_ = vehicle.total_mass();
-    inertia_ = vehicle.total_inertia();
-    if (!std::isfinite(mass_) || !(mass_ > 0.0))
-      throw ConfigError("vehicle total mass = " + text(mass_) + " kg must be > 0");
-    if (!inertia_.allFinite())
-      throw ConfigError("vehicle inertia must be finite");
-    kp_ = read3(params, "kp", "x, y, z of W");
-    kd_ = read3(params, "kd", "x, y, z of W");
-    ki_ = read3(params, "ki", "x, y, z of W");
-    k_R_ = read3(params, "k_R", "roll, pitch, yaw");
-    k_w_ = read3(params, "k_w", "roll, pitch, yaw");
-    ki_R_ = read3(params, "ki_R", "roll, pitch, yaw");
-    integral_limit_ = read_nonneg(params, "integral_limit", "N");
-    attitude_integral_limit_ = read_nonneg(params, "attitude_integral_limit", "N m");
-    gravity_ = read_nonneg(params, "gravity", "m/s^2");
+    // Every value meets its declaration (the executive checked it).
+    const omniquad::RigidBody body = omniquad::rigid_body(params);
+    mass_ = body.mass;
+    inertia_ = body.inertia;
+    kp_ = read3(params, "kp");
+    kd_ = read3(params, "kd");
+    ki_ = read3(params, "ki");
+    k_R_ = read3(params, "k_R");
+    k_w_ = read3(params, "k_w");
+    ki_R_ = read3(params, "ki_R");
+    integral_limit_ = params.get_double("integral_limit");
+    attitude_integral_limit_ = params.get_double("attitude_integral_limit");
+    gravity_ = params.get_double("gravity");
     use_estimate_ = params.get_bool("use_estimate") && ports.connected("wrench_est");
 
     state_ = &ports.input<State>("state");
@@ -200,7 +187,7 @@ class PdGeometricController final : public Task {
       out_->f[i] = f[i];
       out_->tau[i] = tau[i];
     }
-    out_->frame = 1.0;  // B
+    out_->frame = kWrenchInBody;
   }
 
   double mass_ = 0.0;                // m [kg]

@@ -24,7 +24,7 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniquad/test_support.hpp"
 
 namespace omniexec {
@@ -33,8 +33,8 @@ namespace {
 using namespace omniquad::test;  // vehicle(), options(), rpy(), set3(), ...
 using Vehicle = omniquad::test::VehicleNumbers;
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 

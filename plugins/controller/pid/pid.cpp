@@ -16,10 +16,10 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <string_view>
 
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 
 namespace omniexec::plugins {
@@ -31,25 +31,10 @@ constexpr double kMaxKpScale = 100.0;
 using Vector3 = Eigen::Vector3d;
 using ConstMap3 = Eigen::Map<const Eigen::Vector3d>;
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
+// A gain per axis; its declaration (3 values, each finite and >= 0) is
+// checked by the executive before configure().
 Vector3 read_gains(const Params& params, const char* name) {
   const std::span<const double> g = params.get_array(name);
-  if (g.size() != 3) {
-    throw ConfigError(std::string(name) + " has " + std::to_string(g.size()) +
-                      " values, expected 3 (x, y, z)");
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (!std::isfinite(g[i]) || g[i] < 0.0) {
-      throw ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " + text(g[i]) +
-                        " must be finite and >= 0");
-    }
-  }
   return Vector3(g[0], g[1], g[2]);
 }
 
@@ -60,19 +45,19 @@ class PidController final : public Task {
     spec.description(
         "3-axis PID on position in W: f = s Kp e + sat(int Ki e dt) + Kd (v_ref - v) + m a_ref "
         "+ m g e_z, |f| <= f_max");
-    spec.param_array("kp", {10.0, 10.0, 10.0}).unit("N/m").range(0.0, kInf)
+    spec.param_array("kp", {10.0, 10.0, 10.0}).unit("N/m").nonnegative()
         .doc("proportional gain per axis (x, y, z of W)");
-    spec.param_array("ki", {0.0, 0.0, 0.0}).unit("N/(m s)").range(0.0, kInf)
+    spec.param_array("ki", {0.0, 0.0, 0.0}).unit("N/(m s)").nonnegative()
         .doc("integral gain per axis");
-    spec.param_array("kd", {4.0, 4.0, 4.0}).unit("N s/m").range(0.0, kInf)
+    spec.param_array("kd", {4.0, 4.0, 4.0}).unit("N s/m").nonnegative()
         .doc("derivative gain per axis, on the velocity error v_ref - v");
     spec.param_double("kp_scale", 1.0).unit("1").range(0.0, kMaxKpScale).tunable()
         .doc("factor s on kp; tunable at run time (timeline `param` event)");
     spec.param_double("integral_limit", 10.0).unit("N").range(0.0, kInf)
-        .doc("clamp of the integral term, per axis: |i| <= integral_limit");
-    spec.param_double("force_limit", 100.0).unit("N").range(0.0, kInf)
-        .doc("limit on the norm of the commanded force, > 0 (direction kept)");
-    spec.param_double("mass", 1.0).unit("kg").range(0.0, kInf)
+        .doc("clamp of the integral term, per axis: |i| <= integral_limit (inf: no clamp)");
+    spec.param_double("force_limit", 100.0).unit("N").positive()
+        .doc("limit on the norm of the commanded force (direction kept)");
+    spec.param_double("mass", 1.0).unit("kg").nonnegative()
         .doc("feed-forward mass m: m a_ref and m g e_z; 0 = no feed-forward");
     spec.param_double("gravity", 0.0).unit("m/s^2").range(0.0, 1000.0)
         .doc("gravity g to compensate along +z of W (m g e_z); 0 = none");
@@ -82,7 +67,7 @@ class PidController final : public Task {
   }
 
   /// Non-real-time. Throws ConfigError with the offending values.
-  void configure(const Params& params, const Ports& ports, const ConfigContext& ctx) override {
+  void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
     kp_ = read_gains(params, "kp");
     ki_ = read_gains(params, "ki");
     kd_ = read_gains(params, "kd");
@@ -91,21 +76,11 @@ class PidController final : public Task {
     force_limit_ = params.get_double("force_limit");
     mass_ = params.get_double("mass");
     gravity_ = params.get_double("gravity");
-    if (!std::isfinite(kp_scale_) || kp_scale_ < 0.0 || kp_scale_ > kMaxKpScale)
-      throw ConfigError("kp_scale = " + text(kp_scale_) + " is outside [0, 100]");
-    if (std::isnan(integral_limit_) || integral_limit_ < 0.0)
-      throw ConfigError("integral_limit = " + text(integral_limit_) + " N must be >= 0");
-    if (std::isnan(force_limit_) || !(force_limit_ > 0.0))
-      throw ConfigError("force_limit = " + text(force_limit_) + " N must be > 0");
-    if (!std::isfinite(mass_) || mass_ < 0.0)
-      throw ConfigError("mass = " + text(mass_) + " kg must be finite and >= 0");
-    if (!std::isfinite(gravity_))
-      throw ConfigError("gravity = " + text(gravity_) + " m/s^2 must be finite");
+    // Each value meets its declaration (checked by the executive); what is
+    // left is how two of them go together.
     if (gravity_ > 0.0 && mass_ == 0.0)
-      throw ConfigError("gravity = " + text(gravity_) +
+      throw ConfigError("gravity = " + omniexec::format_double(gravity_) +
                         " m/s^2 is compensated as mass * gravity, but mass = 0 kg");
-    if (!(ctx.rate_hz > 0.0))
-      throw ConfigError("rate_hz = " + text(ctx.rate_hz) + " Hz must be > 0");
     state_ = &ports.input<State>("state");
     reference_ = &ports.input<Reference>("reference");
     out_ = &ports.output<Wrench>("wrench_cmd");
@@ -162,7 +137,7 @@ class PidController final : public Task {
       out_->f[i] = f[i];
       out_->tau[i] = 0.0;
     }
-    out_->frame = 0.0;  // W
+    out_->frame = kWrenchInWorld;
   }
 
   Vector3 kp_ = Vector3::Zero();

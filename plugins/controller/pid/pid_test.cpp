@@ -14,13 +14,13 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniexec {
 namespace {
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 // Sums of a few products of exact binary fractions: exact in double, but
 // leave room for a different association order.
@@ -98,7 +98,7 @@ TEST(PidController, RefusesBadParameters) {
   e = config_error("{ki: [-1, 0, 0]}");
   expect_contains(e, "ki");
   e = config_error("{force_limit: 0}");
-  expect_contains(e, "force_limit = 0");
+  expect_contains(e, "params.force_limit: 0 is outside (0, inf], finite (parameter 'force_limit' of plugin pid, unit N)");
   e = config_error("{force_limit: -5}");
   expect_contains(e, "force_limit");
   expect_contains(e, "-5");

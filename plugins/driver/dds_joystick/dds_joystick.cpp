@@ -45,6 +45,7 @@
 #include <thread>
 #include <vector>
 
+#include "omniexec/format.hpp"
 #include "omniexec/dds_domain.hpp"
 #include "omniexec/dds_pairing.hpp"
 #include "omniexec/plugin.hpp"
@@ -69,12 +70,7 @@ constexpr int kTakeBatch = 16;
 static_assert(sizeof(omniexec_dds_Sticks) == 4 * sizeof(double) + sizeof(Sticks));
 static_assert(sizeof(omniexec_dds_HapticFeedback) == 4 * sizeof(double) + sizeof(HapticFeedback));
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+using omniexec::format_double;
 
 std::int64_t clock_ns(clockid_t clock) noexcept {
   timespec ts{};
@@ -418,13 +414,13 @@ class DdsJoystick final : public Task {
   static double positive(const Params& params, const char* name, const char* unit) {
     const double v = params.get_double(name);
     if (!(std::isfinite(v) && v > 0.0))
-      throw ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be finite and > 0");
+      throw ConfigError(std::string(name) + " = " + format_double(v) + " " + unit + " must be finite and > 0");
     return v;
   }
   static double nonneg(const Params& params, const char* name, const char* unit) {
     const double v = params.get_double(name);
     if (!(std::isfinite(v) && v >= 0.0))
-      throw ConfigError(std::string(name) + " = " + text(v) + " " + unit + " must be finite and >= 0");
+      throw ConfigError(std::string(name) + " = " + format_double(v) + " " + unit + " must be finite and >= 0");
     return v;
   }
 

@@ -41,6 +41,7 @@
 #include <string>
 
 #include "frame_parser.hpp"
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 #include "realtime/triple_buffer.hpp"
 
@@ -64,16 +65,11 @@ constexpr double kLimitSlack = 1e-6;
 constexpr std::int64_t kReopenIntervalNs = 500'000'000;  // retry a lost device every 0.5 s
 constexpr std::size_t kIoThreadStack = 256 * 1024;
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+using omniexec::format_double;
 
 std::string list_text(std::span<const double> v) {
   std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + text(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + format_double(v[i]);
   return out + "]";
 }
 
@@ -208,7 +204,7 @@ class SerialJoystick final : public Task {
     expect_size("centre_counts", centre, 6);
     for (std::size_t i = 0; i < 6; ++i) {
       if (!(centre[i] >= sj::kCountMin && centre[i] <= sj::kCountMax))
-        throw ConfigError("centre_counts[" + std::to_string(i) + "] = " + text(centre[i]) +
+        throw ConfigError("centre_counts[" + std::to_string(i) + "] = " + format_double(centre[i]) +
                           " is outside [0, 2000]");
       centre_[i] = centre[i];
     }
@@ -220,14 +216,14 @@ class SerialJoystick final : public Task {
     read_signs(params, "body_signs", 2, body_sign_);
     polarity_ = params.get_double("torque_polarity");
     if (polarity_ != 1.0 && polarity_ != -1.0)
-      throw ConfigError("torque_polarity = " + text(polarity_) + " must be -1 or +1");
+      throw ConfigError("torque_polarity = " + format_double(polarity_) + " must be -1 or +1");
     const double timeout = params.get_double("silence_timeout");
     if (!(timeout >= 0.001 && timeout <= 10.0))
-      throw ConfigError("silence_timeout = " + text(timeout) + " s is outside [0.001, 10]");
+      throw ConfigError("silence_timeout = " + format_double(timeout) + " s is outside [0.001, 10]");
     timeout_ns_ = static_cast<std::int64_t>(std::llround(timeout * 1e9));
     const double send_rate = params.get_double("send_rate");
     if (!(send_rate >= 1.0 && send_rate <= 500.0))
-      throw ConfigError("send_rate = " + text(send_rate) + " Hz is outside [1, 500]");
+      throw ConfigError("send_rate = " + format_double(send_rate) + " Hz is outside [1, 500]");
     send_period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / send_rate));
 
     feedback_in_ = ports.connected("haptic_feedback") ? &ports.input<HapticFeedback>("haptic_feedback")
@@ -292,7 +288,7 @@ class SerialJoystick final : public Task {
   static double positive(const Params& params, const char* name, const char* unit) {
     const double v = params.get_double(name);
     if (!(std::isfinite(v) && v > 0.0))
-      throw ConfigError(std::string(name) + " = " + text(v) + " " + unit +
+      throw ConfigError(std::string(name) + " = " + format_double(v) + " " + unit +
                         " must be finite and > 0");
     return v;
   }
@@ -330,7 +326,7 @@ class SerialJoystick final : public Task {
     expect_size(name, v, n);
     for (std::size_t i = 0; i < n; ++i) {
       if (v[i] != 1.0 && v[i] != -1.0)
-        throw ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " + text(v[i]) +
+        throw ConfigError(std::string(name) + "[" + std::to_string(i) + "] = " + format_double(v[i]) +
                           " must be -1 or +1");
       out[i] = v[i];
     }

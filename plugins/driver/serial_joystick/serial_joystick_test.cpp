@@ -38,14 +38,14 @@
 
 #include "frame_parser.hpp"
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniexec {
 namespace {
 
 namespace sj = serial_joystick;
 using sj::LineStatus;
-using testing::PluginHarness;
+using omniexec::PluginHarness;
 
 // Angles are one product of a small integer and a constant: exact up to the
 // rounding of the constant's product.

@@ -51,7 +51,7 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 using omniquad::all_finite;
 using omniquad::finite3;
 using omniquad::rotation_from;
-using omniquad::text;
+using omniquad::format_double;
 using omniquad::vee_of_difference;
 
 class MomentumEstimator final : public Task {
@@ -64,7 +64,7 @@ class MomentumEstimator final : public Task {
     omniquad::declare_vehicle_params(spec, kGroups);
     spec.param_array("k_i", {10.0, 10.0, 10.0, 10.0, 10.0, 10.0})
         .unit("1/s")
-        .range(0.0, kInf)
+        .nonnegative()
         .doc("observer gain K_I per axis: force x, y, z (of W), torque roll, pitch, yaw (of B); "
              "0 switches an axis off; K_I dt <= 1");
     spec.param_double("gravity", 9.81).unit("m/s^2").range(0.0, 100.0)
@@ -81,28 +81,16 @@ class MomentumEstimator final : public Task {
     vehicle_ = omniquad::read_vehicle_params(params, kGroups);
     mass_ = vehicle_.total_mass();
     inertia_ = vehicle_.total_inertia();
-    if (!std::isfinite(mass_) || !(mass_ > 0.0))
-      throw ConfigError("vehicle total mass = " + text(mass_) + " kg must be > 0");
-    if (!inertia_.allFinite())
-      throw ConfigError("vehicle inertia must be finite");
+    // Each value meets its declaration; what is left is the gain with the
+    // task's period.
     gravity_ = params.get_double("gravity");
-    if (!std::isfinite(gravity_) || gravity_ < 0.0)
-      throw ConfigError("gravity = " + text(gravity_) + " m/s^2 must be finite and >= 0");
-    if (!(ctx.rate_hz > 0.0) || !std::isfinite(ctx.rate_hz))
-      throw ConfigError("rate_hz = " + text(ctx.rate_hz) + " Hz must be > 0");
     const std::span<const double> k = params.get_array("k_i");
-    if (k.size() != 6)
-      throw ConfigError("k_i has " + std::to_string(k.size()) +
-                        " values, expected 6 (fx, fy, fz, tx, ty, tz)");
     const double period = 1.0 / ctx.rate_hz;
     for (int i = 0; i < 6; ++i) {
-      if (!std::isfinite(k[i]) || k[i] < 0.0)
-        throw ConfigError("k_i[" + std::to_string(i) + "] = " + text(k[i]) +
-                          " 1/s must be finite and >= 0");
       if (k[i] * period > kMaxGainTimesPeriod)
-        throw ConfigError("k_i[" + std::to_string(i) + "] = " + text(k[i]) +
-                          " 1/s with the task period " + text(period) + " s gives K_I dt = " +
-                          text(k[i] * period) + " > 1: lower k_i or raise the task rate");
+        throw ConfigError("k_i[" + std::to_string(i) + "] = " + format_double(k[i]) +
+                          " 1/s with the task period " + format_double(period) + " s gives K_I dt = " +
+                          format_double(k[i] * period) + " > 1: lower k_i or raise the task rate");
       gain_[i] = k[i];
     }
     state_ = &ports.input<State>("state");
@@ -185,7 +173,7 @@ class MomentumEstimator final : public Task {
       out_->f[i] = f_B[i];
       out_->tau[i] = tau_B[i];
     }
-    out_->frame = 1.0;  // B
+    out_->frame = kWrenchInBody;
   }
 
   omniquad::VehicleParams vehicle_;

@@ -26,7 +26,7 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniquad/test_support.hpp"
 
 namespace omniexec {
@@ -35,8 +35,8 @@ namespace {
 using namespace omniquad::test;  // vehicle(), options(), rpy(), set3(), ...
 using Vehicle = omniquad::test::VehicleNumbers;
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -141,7 +141,7 @@ TEST(MomentumEstimator, RefusesBadParameters) {
   e = config_error("{gravity: -1}");
   expect_contains(e, "gravity");
   e = config_error("{rotor_k_f: 0}");  // the shared vehicle parameters' own check
-  expect_contains(e, "rotor_k_f = 0");
+  expect_contains(e, "params.rotor_k_f: 0 is outside (0, 1]");
   EXPECT_EQ(config_error("{}"), "<no error>");
 }
 

@@ -35,6 +35,7 @@
 #include <string_view>
 
 #include "haptic/stick_model.hpp"
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 
 namespace omniexec::plugins {
@@ -49,11 +50,7 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat69 = Eigen::Matrix<double, 6, 9>;
 
-std::string text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
+using omniexec::format_double;
 
 // The six selection matrices, in the layout [v_1; w_2] = P [c_L; c_R; c_C]:
 // rows 0-2 are P_1* (linear velocity x, y, z), rows 3-5 P_2* (roll, pitch,
@@ -165,11 +162,11 @@ class RcAdmittance final : public Task {
     spec.description(
         "haptic RC joystick, host side (Mellet, Berra et al. eq. 7-11): sticks and body tilt -> "
         "rate-control reference; recentering + external-wrench feedback torques; failsafe hold");
-    spec.param_string("mode", "mode2")
+    spec.param_string("mode", "mode2").one_of({"custom", "mode1", "mode2", "mode3", "mode4"})
         .doc("stick mapping: mode1, mode2 (the paper's words), mode3, mode4 (standard RC modes; "
              "body roll/pitch -> roll/pitch rate in all four), or custom (the p1l..p2c arrays)");
     for (const char* name : {"p1l", "p1r", "p1c", "p2l", "p2r", "p2c"}) {
-      spec.param_array(name, std::vector<double>(9, 0.0)).unit("1").range(-kInf, kInf)
+      spec.param_array(name, std::vector<double>(9, 0.0)).unit("1").finite()
           .doc("mode custom: selection matrix P_" + std::string(name).substr(1) +
                " (3x3, row-major: rows = commanded axis x, y, z of v_1 (p1*) or w_2 (p2*), "
                "columns = deflection about x, y, z of the stick/body)");
@@ -178,9 +175,9 @@ class RcAdmittance final : public Task {
         .doc("v_max of eq. 9: v_ref = v_max/2 v_1 (full throw on one axis gives v_max/2)");
     spec.param_double("w_max", 1.0).unit("rad/s").range(0.0, 20.0).tunable()
         .doc("w_max of eq. 9: w_ref = w_max/2 w_2");
-    spec.param_double("stick_full_throw", 0.45).unit("rad").range(1e-3, kHalfPi)
+    spec.param_double("stick_full_throw", 0.45).unit("rad").range(0.0, kHalfPi).greater_than(0.0)
         .doc("stick deflection that counts as full throw (s = 1); beyond it s stays 1");
-    spec.param_double("body_full_throw", 0.5).unit("rad").range(1e-3, kHalfPi)
+    spec.param_double("body_full_throw", 0.5).unit("rad").range(0.0, kHalfPi).greater_than(0.0)
         .doc("joystick body tilt that counts as full throw");
     spec.param_double("deadband", 0.02).unit("1").range(0.0, 0.5)
         .doc("dead band d on each component of the normalised deflection (fraction of full throw)");
@@ -196,7 +193,7 @@ class RcAdmittance final : public Task {
     spec.param_double("stale_timeout", 0.0).unit("s").range(0.0, 60.0)
         .doc("failsafe when the sticks signal stays bit-identical this long (a frozen remote "
              "source); 0 = off (a simulated operator may hold perfectly still)");
-    spec.param_string("initial_pose", "state")
+    spec.param_string("initial_pose", "state").one_of({"state", "param"})
         .doc("where p_ref/R_ref start: state (the measured pose at activation) or param "
              "(initial_p_WB, initial_rpy)");
     spec.param_array("initial_p_WB", {0.0, 0.0, 0.0}).unit("m").range(-1e6, 1e6)
@@ -215,42 +212,27 @@ class RcAdmittance final : public Task {
   }
 
   /// Non-real-time. Throws ConfigError with the offending values.
-  void configure(const Params& params, const Ports& ports, const ConfigContext& ctx) override {
-    const std::string& mode = params.get_string("mode");
+  void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
+    // Each value meets its declaration (choices, sizes, ranges, finite
+    // matrices); what is left is how the mode and the matrices go together.
     static const char* const kMatrices[6] = {"p1l", "p1r", "p1c", "p2l", "p2r", "p2c"};
-    if (mode == "custom") {
+    const std::size_t mode = params.get_choice("mode");  // 0 = custom, n = mode n
+    if (mode == 0) {
       p_.setZero();
       for (int m = 0; m < 6; ++m) {
         const std::span<const double> a = params.get_array(kMatrices[m]);
-        if (a.size() != 9) {
-          throw ConfigError(std::string(kMatrices[m]) + " has " + std::to_string(a.size()) +
-                            " values, expected 9 (a 3x3 matrix, row-major)");
-        }
         const int row0 = m < 3 ? 0 : 3;
         const int col0 = 3 * (m % 3);
-        for (int i = 0; i < 9; ++i) {
-          if (!std::isfinite(a[i])) {
-            throw ConfigError(std::string(kMatrices[m]) + "[" + std::to_string(i) + "] = " +
-                              text(a[i]) + " must be finite");
-          }
-          p_(row0 + i / 3, col0 + i % 3) = a[i];
-        }
+        for (int i = 0; i < 9; ++i) p_(row0 + i / 3, col0 + i % 3) = a[i];
       }
     } else {
-      int n = 0;
-      if (mode == "mode1") n = 1;
-      else if (mode == "mode2") n = 2;
-      else if (mode == "mode3") n = 3;
-      else if (mode == "mode4") n = 4;
-      else
-        throw ConfigError("mode = '" + mode + "' is not one of mode1, mode2, mode3, mode4, custom");
       for (const char* m : kMatrices) {
         if (params.where(m) != "default") {
           throw ConfigError(std::string(m) + " is given (" + params.where(m) + ") but mode = " +
-                            mode + " fixes the matrices; set mode: custom to use your own");
+                            params.get_string("mode") + " fixes the matrices; set mode: custom to use your own");
         }
       }
-      p_ = mode_matrix(n);
+      p_ = mode_matrix(static_cast<int>(mode));
     }
     v_max_ = params.get_double("v_max");
     w_max_ = params.get_double("w_max");
@@ -262,43 +244,17 @@ class RcAdmittance final : public Task {
     torque_limit_ = params.get_double("torque_limit");
     stale_timeout_ = params.get_double("stale_timeout");
     const std::span<const double> k = params.get_array("k_ext");
-    if (k.size() != 6) {
-      throw ConfigError("k_ext has " + std::to_string(k.size()) +
-                        " values, expected 6 (fx, fy, fz, tx, ty, tz)");
-    }
     for (int i = 0; i < 6; ++i) k_ext_[i] = k[i];
-    for (const auto& [name, v] : {std::pair{"v_max", v_max_}, std::pair{"w_max", w_max_},
-                                  std::pair{"k_rec", k_rec_}, std::pair{"torque_limit", torque_limit_}}) {
-      if (!std::isfinite(v) || v < 0.0) throw ConfigError(std::string(name) + " = " + text(v) + " must be finite and >= 0");
-    }
-    if (!(stick_full_ > 0.0 && stick_full_ <= kHalfPi))
-      throw ConfigError("stick_full_throw = " + text(stick_full_) + " rad is outside (0, pi/2]");
-    if (!(body_full_ > 0.0 && body_full_ <= kHalfPi))
-      throw ConfigError("body_full_throw = " + text(body_full_) + " rad is outside (0, pi/2]");
-    if (!(deadband_ >= 0.0 && deadband_ < 1.0))
-      throw ConfigError("deadband = " + text(deadband_) + " must be in [0, 1)");
-
-    const std::string& init = params.get_string("initial_pose");
-    if (init == "state") {
-      init_from_state_ = true;
-      if (!ports.connected("state")) {
-        throw ConfigError("initial_pose = state but the 'state' input is not connected "
-                          "(connect it, or use initial_pose: param)");
-      }
-    } else if (init == "param") {
-      init_from_state_ = false;
-    } else {
-      throw ConfigError("initial_pose = '" + init + "' is not one of state, param");
+    init_from_state_ = params.get_choice("initial_pose") == 0;
+    if (init_from_state_ && !ports.connected("state")) {
+      throw ConfigError("initial_pose = state but the 'state' input is not connected "
+                        "(connect it, or use initial_pose: param)");
     }
     const std::span<const double> p0 = params.get_array("initial_p_WB");
     const std::span<const double> rpy = params.get_array("initial_rpy");
-    if (p0.size() != 3 || rpy.size() != 3)
-      throw ConfigError("initial_p_WB and initial_rpy take 3 values each");
     initial_p_ = Vec3(p0[0], p0[1], p0[2]);
     initial_q_ = Eigen::AngleAxisd(rpy[2], Vec3::UnitZ()) * Eigen::AngleAxisd(rpy[1], Vec3::UnitY()) *
                  Eigen::AngleAxisd(rpy[0], Vec3::UnitX());
-    if (!(ctx.rate_hz > 0.0)) throw ConfigError("rate_hz = " + text(ctx.rate_hz) + " Hz must be > 0");
-
     has_wrench_ = ports.connected("wrench_est");
     has_state_ = ports.connected("state");
     sticks_ = &ports.input<Sticks>("sticks");
@@ -440,13 +396,13 @@ class RcAdmittance final : public Task {
   bool external_wrench_B(Vec6& w) noexcept {
     if (!has_wrench_) return false;
     const Wrench& e = *wrench_;
-    if (!finite_n(e.f, 3) || !finite_n(e.tau, 3) || !(e.frame == 0.0 || e.frame == 1.0)) {
+    if (!finite_n(e.f, 3) || !finite_n(e.tau, 3) || !valid_wrench_frame(e.frame)) {
       ++nonfinite_inputs_;
       return false;
     }
     Vec3 f(e.f[0], e.f[1], e.f[2]);
     Vec3 t(e.tau[0], e.tau[1], e.tau[2]);
-    if (e.frame == 0.0) {  // in W: express in B with the measured attitude
+    if (e.frame == kWrenchInWorld) {  // in W: express in B with the measured attitude
       Eigen::Quaterniond q;
       if (!has_state_ || !quaternion_from(state_->q_WB, q)) {
         ++nonfinite_inputs_;

@@ -25,12 +25,12 @@
 
 #include "haptic/stick_model.hpp"
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniexec {
 namespace {
 
-using testing::PluginHarness;
+using omniexec::PluginHarness;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
@@ -166,14 +166,14 @@ TEST(RcAdmittance, DescriptorAndPorts) {
 
 TEST(RcAdmittance, RefusesBadParameters) {
   std::string e = config_error("{mode: mode5}");
-  expect_contains(e, "mode = 'mode5' is not one of mode1, mode2, mode3, mode4, custom");
+  expect_contains(e, "params.mode: 'mode5' is not one of custom, mode1, mode2, mode3, mode4");
   e = config_error("{mode: mode2, p1r: [1, 0, 0, 0, 1, 0, 0, 0, 1]}");
   expect_contains(e, "p1r is given");
   expect_contains(e, "mode = mode2 fixes the matrices; set mode: custom");
   e = config_error("{p2c: [1, 0, 0]}");
   expect_contains(e, "expected 9 numbers, got 3");
   e = config_error("{initial_pose: somewhere}");
-  expect_contains(e, "initial_pose = 'somewhere' is not one of state, param");
+  expect_contains(e, "params.initial_pose: 'somewhere' is not one of state, param");
   e = config_error("{deadband: 0.7}");
   expect_contains(e, "0.7 is outside [0, 0.5]");
   e = config_error("{stick_full_throw: 0}");

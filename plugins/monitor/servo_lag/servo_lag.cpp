@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniquad/vehicle.hpp"
 
@@ -62,12 +63,7 @@ constexpr double kResidualFloor = 1e-11;
 // or by the rate limit's tiny per-period effects, is not identified.
 constexpr double kMinMisfitShare = 2e-9;
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+using omniexec::format_double;
 
 // The normal-equation sums of (1) for one candidate, over some samples.
 struct Sums {
@@ -118,17 +114,17 @@ class ServoLagMonitor final : public Task {
     // with them (one declaration for every plugin) but not used: they are
     // what this task measures.
     omniquad::declare_vehicle_params(spec, omniquad::kServo);
-    spec.param_double("window", 2.0).unit("s").range(0.0, 600.0)
+    spec.param_double("window", 2.0).unit("s").range(0.0, 600.0).greater_than(0.0)
         .doc("length of the sliding window the estimate covers; a whole number of "
              "update_period, > 0");
-    spec.param_double("update_period", 0.1).unit("s").range(0.0, 60.0)
+    spec.param_double("update_period", 0.1).unit("s").range(0.0, 60.0).greater_than(0.0)
         .doc("the estimate is updated once per update_period; a whole number of the task's "
              "periods, > 0");
     spec.param_double("max_dead_time", 0.05).unit("s").range(0.0, 1.0)
         .doc("largest dead time considered: candidates m = 0 .. max_dead_time / T periods");
     spec.param_double("min_motion", 0.02).unit("rad").range(0.0, 100.0)
         .doc("least command motion sum |u_n - u_(n-1)| in the window for an estimate");
-    spec.param_double("max_residual", 0.05).unit("1").range(0.0, 1.0)
+    spec.param_double("max_residual", 0.05).unit("1").range(0.0, 1.0).greater_than(0.0)
         .doc("largest residual of the fit, relative to the tracking error sum y^2, for an "
              "estimate");
     spec.param_double("min_contrast", 1.05).unit("1").range(1.0, 1e12)
@@ -154,54 +150,40 @@ class ServoLagMonitor final : public Task {
     alpha_min_ = v.servo.alpha_min;
     alpha_max_ = v.servo.alpha_max;
     rate_limit_ = v.servo.rate_limit;
-    if (!(ctx.rate_hz > 0.0) || !std::isfinite(ctx.rate_hz))
-      throw ConfigError("task rate " + text(ctx.rate_hz) + " Hz must be finite and > 0");
-    period_ = 1.0 / ctx.rate_hz;
+    period_ = 1.0 / ctx.rate_hz;  // the executive's task rates are finite and > 0
 
     const double window = params.get_double("window");
     const double update = params.get_double("update_period");
-    if (!(update > 0.0))
-      throw ConfigError("update_period = " + text(update) + " s must be > 0");
     const double per_block = update / period_;
     block_ticks_ = static_cast<std::int64_t>(std::llround(per_block));
     if (block_ticks_ < 1 || std::abs(per_block - static_cast<double>(block_ticks_)) > 1e-6 * per_block)
-      throw ConfigError("update_period = " + text(update) +
-                        " s is not a whole number (>= 1) of the task's period " + text(period_) +
+      throw ConfigError("update_period = " + format_double(update) +
+                        " s is not a whole number (>= 1) of the task's period " + format_double(period_) +
                         " s");
-    if (!(window > 0.0)) throw ConfigError("window = " + text(window) + " s must be > 0");
     const double per_window = window / update;
     blocks_ = static_cast<int>(std::llround(per_window));
     if (blocks_ < 1 || std::abs(per_window - blocks_) > 1e-6 * per_window)
-      throw ConfigError("window = " + text(window) + " s is not a whole number (>= 1) of "
-                        "update_period = " + text(update) + " s");
+      throw ConfigError("window = " + format_double(window) + " s is not a whole number (>= 1) of "
+                        "update_period = " + format_double(update) + " s");
 
     const double max_dead_time = params.get_double("max_dead_time");
-    if (!(max_dead_time >= 0.0) || !std::isfinite(max_dead_time))
-      throw ConfigError("max_dead_time = " + text(max_dead_time) + " s must be finite and >= 0");
     candidates_ = static_cast<int>(std::floor(max_dead_time / period_ + 1e-9)) + 1;
     min_motion_ = params.get_double("min_motion");
     max_residual_ = params.get_double("max_residual");
     min_contrast_ = params.get_double("min_contrast");
-    if (!(min_contrast_ >= 1.0))
-      throw ConfigError("min_contrast = " + text(min_contrast_) + " must be >= 1");
-    if (!(max_residual_ > 0.0))
-      throw ConfigError("max_residual = " + text(max_residual_) + " must be > 0");
-    const std::int64_t servos = params.get_int("servos");
-    if (servos < 0 || servos > kMaxActuators)
-      throw ConfigError("servos = " + std::to_string(servos) + " must be in [0, " +
-                        std::to_string(kMaxActuators) + "]");
+    const std::int64_t servos = params.get_int("servos");  // declared ranges: nothing to check again
     fixed_servos_ = static_cast<int>(servos);
     servo_slots_ = fixed_servos_ > 0 ? fixed_servos_ : kMaxActuators;
 
     const double bytes = static_cast<double>(blocks_ + 1) * servo_slots_ * candidates_ *
                          static_cast<double>(sizeof(Sums));
     if (bytes > kMaxMemoryBytes)
-      throw ConfigError("window = " + text(window) + " s in blocks of update_period = " +
-                        text(update) + " s with " + std::to_string(candidates_) +
-                        " dead-time candidates (max_dead_time = " + text(max_dead_time) +
+      throw ConfigError("window = " + format_double(window) + " s in blocks of update_period = " +
+                        format_double(update) + " s with " + std::to_string(candidates_) +
+                        " dead-time candidates (max_dead_time = " + format_double(max_dead_time) +
                         " s) for " + std::to_string(servo_slots_) + " servos needs " +
-                        text(bytes / 1048576.0) + " MiB; at most " +
-                        text(kMaxMemoryBytes / 1048576.0) +
+                        format_double(bytes / 1048576.0) + " MiB; at most " +
+                        format_double(kMaxMemoryBytes / 1048576.0) +
                         " MiB: use a longer update_period, a shorter window or fewer servos");
 
     // Delay line of each servo: u_n .. u_{n-M-2}, stored twice over

@@ -28,7 +28,7 @@
 
 #include "executive.hpp"
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniquad/actuators.hpp"
 
 // Heap allocations on the tick path are counted by the shared counting
@@ -41,8 +41,8 @@ using omniexec::test::t_counting;
 namespace omniexec {
 namespace {
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 constexpr double kT = 1e-3;  // the harness's default period [s]
 // The brief's requirement for the synthetic servos: within 10 %.
@@ -173,11 +173,11 @@ TEST(ServoLagMonitor, RefusesBadParameters) {
   std::string e = config_error("{update_period: 0.0015}");
   expect_contains(e, "update_period = 0.0015 s is not a whole number (>= 1) of the task's period 0.001 s");
   e = config_error("{window: 0.25, update_period: 0.1}");
-  expect_contains(e, "window = 0.25 s is not a whole number (>= 1) of update_period = 0.10000000000000001 s");
+  expect_contains(e, "window = 0.25 s is not a whole number (>= 1) of update_period = 0.1 s");
   e = config_error("{window: 0}");
-  expect_contains(e, "window = 0 s must be > 0");
+  expect_contains(e, "params.window: 0 is outside (0, 600] (parameter 'window' of plugin servo_lag, unit s)");
   e = config_error("{max_residual: 0}");
-  expect_contains(e, "max_residual = 0 must be > 0");
+  expect_contains(e, "params.max_residual: 0 is outside (0, 1]");
   e = config_error("{window: 600, update_period: 0.001, max_dead_time: 1}");
   expect_contains(e, "window = 600 s in blocks of update_period = 0.001 s with 1001 dead-time "
                      "candidates (max_dead_time = 1 s) for 8 servos needs");

@@ -43,6 +43,7 @@
 #include <string_view>
 
 #include "haptic/stick_model.hpp"
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 
 namespace omniexec::plugins {
@@ -52,13 +53,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kAxes = 6;  // lx, ly, rx, ry, roll, pitch
 constexpr const char* kAxisNames[kAxes] = {"lx", "ly", "rx", "ry", "roll", "pitch"};
 
-std::string text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
+using omniexec::format_double;
 
-enum class Shape : std::uint8_t { kHold, kStep, kRamp, kSine, kBackAndForth };
+enum class Shape : std::uint8_t { kHold, kStep, kRamp, kSine, kBackAndForth };  // the order of profile_*'s one_of
 
 struct Profile {
   Shape shape = Shape::kHold;
@@ -90,25 +87,6 @@ struct Profile {
   }
 };
 
-Shape parse_shape(const std::string& name, const std::string& param) {
-  if (name == "hold") return Shape::kHold;
-  if (name == "step") return Shape::kStep;
-  if (name == "ramp") return Shape::kRamp;
-  if (name == "sine") return Shape::kSine;
-  if (name == "back_and_forth") return Shape::kBackAndForth;
-  throw ConfigError(param + " = '" + name +
-                    "' is not one of hold, step, ramp, sine, back_and_forth");
-}
-
-std::span<const double> array_of(const Params& params, const char* name, std::size_t n) {
-  const std::span<const double> a = params.get_array(name);
-  if (a.size() != n) {
-    throw ConfigError(std::string(name) + " has " + std::to_string(a.size()) + " values, expected " +
-                      std::to_string(n));
-  }
-  return a;
-}
-
 class Finger final : public Task {
  public:
   /// Non-real-time: parameters and ports.
@@ -129,6 +107,7 @@ class Finger final : public Task {
         .doc("mechanical range of each stick axis: the stick stops at +-stick_stop");
     for (int i = 0; i < kAxes; ++i) {
       spec.param_string(std::string("profile_") + kAxisNames[i], "hold")
+          .one_of({"hold", "step", "ramp", "sine", "back_and_forth"})
           .doc(std::string(i < 4 ? "muscle-torque profile of stick axis " : "angle profile of the body's ") +
                kAxisNames[i] + ": hold, step, ramp, sine or back_and_forth");
     }
@@ -151,23 +130,15 @@ class Finger final : public Task {
   }
 
   /// Non-real-time. Throws ConfigError with the offending values.
-  void configure(const Params& params, const Ports& ports, const ConfigContext& ctx) override {
-    const auto mf = array_of(params, "finger_inertia", 4);
-    const auto df = array_of(params, "finger_damping", 4);
-    const auto ma = array_of(params, "stick_inertia", 4);
-    const auto da = array_of(params, "stick_damping", 4);
-    const auto release = array_of(params, "release_at", 4);
+  void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
+    // Each value meets its declaration (sizes, ranges, choices): nothing to
+    // check again here.
+    const auto mf = params.get_array("finger_inertia");
+    const auto df = params.get_array("finger_damping");
+    const auto ma = params.get_array("stick_inertia");
+    const auto da = params.get_array("stick_damping");
+    const auto release = params.get_array("release_at");
     for (int j = 0; j < 4; ++j) {
-      if (!std::isfinite(mf[j]) || mf[j] < 0.0)
-        throw ConfigError("finger_inertia[" + std::to_string(j) + "] = " + text(mf[j]) + " must be >= 0");
-      if (!std::isfinite(df[j]) || df[j] < 0.0)
-        throw ConfigError("finger_damping[" + std::to_string(j) + "] = " + text(df[j]) + " must be >= 0");
-      if (!std::isfinite(ma[j]) || !(ma[j] > 0.0))
-        throw ConfigError("stick_inertia[" + std::to_string(j) + "] = " + text(ma[j]) + " must be > 0");
-      if (!std::isfinite(da[j]) || da[j] < 0.0)
-        throw ConfigError("stick_damping[" + std::to_string(j) + "] = " + text(da[j]) + " must be >= 0");
-      if (std::isnan(release[j]) || release[j] < 0.0)
-        throw ConfigError("release_at[" + std::to_string(j) + "] = " + text(release[j]) + " must be >= 0");
       finger_inertia_[j] = mf[j];
       finger_damping_[j] = df[j];
       stick_inertia_[j] = ma[j];
@@ -175,29 +146,18 @@ class Finger final : public Task {
       release_at_[j] = release[j];
     }
     stop_ = params.get_double("stick_stop");
-    if (!(stop_ > 0.0)) throw ConfigError("stick_stop = " + text(stop_) + " rad must be > 0");
-    const auto amp = array_of(params, "amplitude", kAxes);
-    const auto per = array_of(params, "period", kAxes);
-    const auto st = array_of(params, "start", kAxes);
-    const auto dur = array_of(params, "duration", kAxes);
+    const auto amp = params.get_array("amplitude");
+    const auto per = params.get_array("period");
+    const auto st = params.get_array("start");
+    const auto dur = params.get_array("duration");
     for (int i = 0; i < kAxes; ++i) {
-      const std::string name = std::string("profile_") + kAxisNames[i];
       Profile& p = profiles_[i];
-      p.shape = parse_shape(params.get_string(name), name);
+      p.shape = static_cast<Shape>(params.get_choice(std::string("profile_") + kAxisNames[i]));
       p.amplitude = amp[i];
       p.period = per[i];
       p.start = st[i];
       p.duration = dur[i];
-      if (!std::isfinite(p.amplitude))
-        throw ConfigError("amplitude[" + std::to_string(i) + "] (" + kAxisNames[i] + ") must be finite");
-      if (!(p.period > 0.0) || !std::isfinite(p.period))
-        throw ConfigError("period[" + std::to_string(i) + "] (" + kAxisNames[i] + ") = " +
-                          text(p.period) + " s must be > 0");
-      if (!(p.start >= 0.0) || !(p.duration >= 0.0))
-        throw ConfigError("start and duration of " + std::string(kAxisNames[i]) + " must be >= 0, got " +
-                          text(p.start) + ", " + text(p.duration));
     }
-    if (!(ctx.rate_hz > 0.0)) throw ConfigError("rate_hz = " + text(ctx.rate_hz) + " Hz must be > 0");
     feedback_ = &ports.input<HapticFeedback>("haptic_feedback");
     out_ = &ports.output<Sticks>("sticks");
   }

@@ -16,12 +16,12 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniexec {
 namespace {
 
-using testing::PluginHarness;
+using omniexec::PluginHarness;
 
 // Exponentials and a few products of numbers of order 1: rounding only.
 constexpr double kTol = 1e-12;
@@ -69,7 +69,7 @@ TEST(Finger, DescriptorAndPorts) {
 
 TEST(Finger, RefusesBadParameters) {
   std::string e = config_error("{profile_rx: wiggle}");
-  expect_contains(e, "profile_rx = 'wiggle' is not one of hold, step, ramp, sine, back_and_forth");
+  expect_contains(e, "params.profile_rx: 'wiggle' is not one of hold, step, ramp, sine, back_and_forth");
   e = config_error("{period: [1, 1, 0, 1, 1, 1]}");
   expect_contains(e, "params.period[2]: 0 is outside [0.001, 1e+06]");
   e = config_error("{stick_inertia: [0, 1e-4, 1e-4, 1e-4]}");

@@ -37,6 +37,7 @@
 #include <sstream>
 #include <string>
 
+#include "omniexec/format.hpp"
 #include "omniexec/ode.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniquad/actuators.hpp"
@@ -71,12 +72,7 @@ constexpr std::array<const char*, kStates> kStateNames{
     "p_WB.x", "p_WB.y", "p_WB.z", "v_WB_W.x", "v_WB_W.y", "v_WB_W.z", "q_WB.w",
     "q_WB.x", "q_WB.y", "q_WB.z", "w_WB_B.x", "w_WB_B.y", "w_WB_B.z"};
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+using omniexec::format_double;
 
 // The rigid body, x = (p_WB, v_WB_W, q_WB, w_WB_B). rhs() is real-time.
 struct RigidBody final : OdeSystem {
@@ -186,7 +182,7 @@ class CvodePlant final : public Plant {
         "Omnidirectional tilt-rotor quadrotor as one rigid body (paper eq. 1, 13 states, "
         "CVODE), with the shared rotor and servo models and optional sensor noise");
     omniquad::declare_plant_interface(spec);
-    spec.param_string("method", "adams")
+    spec.param_string("method", "adams").one_of({"adams", "bdf"})
         .doc("CVODE method: adams (Adams-Moulton, functional iteration; non-stiff) or bdf "
              "(BDF, dense Newton)");
     spec.param_double("rtol", 1e-6).unit("1").range(1e-14, 1e-2)
@@ -206,13 +202,13 @@ class CvodePlant final : public Plant {
   void configure(const Params& params, const Ports& ports, const ConfigContext& ctx) override {
     vehicle_ = omniquad::read_vehicle_params(params, omniquad::kAll);
     if (!(ctx.base_rate_hz > 0.0) || !std::isfinite(ctx.base_rate_hz))
-      throw ConfigError("base rate " + text(ctx.base_rate_hz) + " Hz must be finite and > 0");
+      throw ConfigError("base rate " + format_double(ctx.base_rate_hz) + " Hz must be finite and > 0");
     period_ = 1.0 / ctx.base_rate_hz;
     actuators_.configure(vehicle_.rotor, vehicle_.servo, period_);  // throws for a long dead time
 
     const double gravity = params.get_double("gravity");
     if (!std::isfinite(gravity) || gravity < 0.0)
-      throw ConfigError("gravity = " + text(gravity) + " m/s^2 must be finite and >= 0");
+      throw ConfigError("gravity = " + format_double(gravity) + " m/s^2 must be finite and >= 0");
     body_.vehicle = &vehicle_;
     body_.actuators = &actuators_;
     body_.mass = vehicle_.total_mass();
@@ -238,21 +234,14 @@ class CvodePlant final : public Plant {
     hover_speed_ = std::sqrt(body_.mass * gravity / (4.0 * vehicle_.rotor.k_f));
     if (start_at_hover_ && hover_speed_ > vehicle_.rotor.omega_max) {
       throw ConfigError("start_at_hover: the hover speed sqrt(m g / (4 k_f)) = " +
-                        text(hover_speed_) + " rad/s (m = " + text(body_.mass) + " kg, g = " +
-                        text(gravity) + " m/s^2, k_f = " + text(vehicle_.rotor.k_f) +
-                        ") exceeds rotor_omega_max = " + text(vehicle_.rotor.omega_max) +
+                        format_double(hover_speed_) + " rad/s (m = " + format_double(body_.mass) + " kg, g = " +
+                        format_double(gravity) + " m/s^2, k_f = " + format_double(vehicle_.rotor.k_f) +
+                        ") exceeds rotor_omega_max = " + format_double(vehicle_.rotor.omega_max) +
                         " rad/s");
     }
 
     OdeOptions options;
-    const std::string& method = params.get_string("method");
-    if (method == "adams") {
-      options.method = OdeOptions::Method::kAdams;
-    } else if (method == "bdf") {
-      options.method = OdeOptions::Method::kBdf;
-    } else {
-      throw ConfigError("method = '" + method + "' is not one of: adams, bdf");
-    }
+    options.method = params.get_choice("method") == 0 ? OdeOptions::Method::kAdams : OdeOptions::Method::kBdf;
     options.rtol = params.get_double("rtol");
     options.atol = params.get_double("atol");
     integrator_.configure(body_, kStates, options);  // throws ConfigError for bad tolerances
@@ -277,13 +266,13 @@ class CvodePlant final : public Plant {
       for (int i = 0; i < kStates; ++i) {
         if (!std::isfinite(x0_[i]))
           throw ConfigError(std::string("initial_state.") + kStateNames[i] + " = " +
-                            text(x0_[i]) + " is not finite");
+                            format_double(x0_[i]) + " is not finite");
       }
       const double qn = std::sqrt(x0_[6] * x0_[6] + x0_[7] * x0_[7] + x0_[8] * x0_[8] +
                                   x0_[9] * x0_[9]);
       if (!(qn > 1e-6))
-        throw ConfigError("initial_state.q_WB = [" + text(x0_[6]) + ", " + text(x0_[7]) + ", " +
-                          text(x0_[8]) + ", " + text(x0_[9]) + "] has norm " + text(qn) +
+        throw ConfigError("initial_state.q_WB = [" + format_double(x0_[6]) + ", " + format_double(x0_[7]) + ", " +
+                          format_double(x0_[8]) + ", " + format_double(x0_[9]) + "] has norm " + format_double(qn) +
                           ": not a rotation");
       for (int i = 6; i < 10; ++i) x0_[i] /= qn;
     }
@@ -374,18 +363,7 @@ class CvodePlant final : public Plant {
     Vec3 f = Vec3::Zero();
     Vec3 tau = Vec3::Zero();
     bool in_body = false;
-    if (ext_ != nullptr) {
-      f = ConstMap3(ext_->f);
-      tau = ConstMap3(ext_->tau);
-      const bool frame_ok = ext_->frame == 0.0 || ext_->frame == 1.0;
-      if (!f.allFinite() || !tau.allFinite() || !frame_ok) {
-        ++nonfinite_wrenches_;
-        f.setZero();
-        tau.setZero();
-      } else {
-        in_body = ext_->frame == 1.0;
-      }
-    }
+    if (ext_ != nullptr && !omniquad::wrench_as_given(*ext_, f, tau, in_body)) ++nonfinite_wrenches_;
     const bool changed = f != body_.ext_f || tau != body_.ext_tau || in_body != body_.ext_in_body;
     body_.ext_f = f;
     body_.ext_tau = tau;

@@ -21,13 +21,13 @@
 #include <vector>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniexec {
 namespace {
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 constexpr double kMass = 2.1;     // kg
 constexpr double kKf = 2.585e-6;  // N s^2/rad^2
@@ -852,7 +852,7 @@ TEST(CvodePlant, ActivateRestarts) {
 }
 
 TEST(CvodePlant, RefusesBadParameters) {
-  expect_contains(config_error("{method: rk4}"), "method = 'rk4' is not one of: adams, bdf");
+  expect_contains(config_error("{method: rk4}"), "params.method: 'rk4' is not one of adams, bdf (parameter 'method' of plugin cvode)");
   std::string e = config_error("{rtol: 0}");
   expect_contains(e, "rtol");
   e = config_error("{noise_position: -1}");

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "omniexec/format.hpp"
 #include "omniexec/ode.hpp"
 #include "omniexec/plugin.hpp"
 
@@ -31,12 +32,7 @@ using Vector3 = Eigen::Vector3d;
 using ConstMap3 = Eigen::Map<const Eigen::Vector3d>;
 using Map3 = Eigen::Map<Eigen::Vector3d>;
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+using omniexec::format_double;
 
 // A force from a wrench signal; a non-finite component counts as no force
 // (PX4/ros2_control: NaN is "no command"). Returns false for a non-finite input.
@@ -60,12 +56,12 @@ class MsdPlant final : public Plant {
     spec.description(
         "3-D point mass on a linear spring-damper to an anchor point: "
         "m p'' = -k (p - p0) - c p' + f_cmd + f_ext - m g e_z, CVODE Adams");
-    spec.param_double("mass", 1.0).unit("kg").range(0.0, kInf).doc("point mass m, > 0");
-    spec.param_double("stiffness", 10.0).unit("N/m").range(0.0, kInf)
+    spec.param_double("mass", 1.0).unit("kg").positive().doc("point mass m");
+    spec.param_double("stiffness", 10.0).unit("N/m").nonnegative()
         .doc("spring constant k (same on all three axes), >= 0");
-    spec.param_double("damping", 1.0).unit("N s/m").range(0.0, kInf)
+    spec.param_double("damping", 1.0).unit("N s/m").nonnegative()
         .doc("viscous damping c (same on all three axes), >= 0");
-    spec.param_array("anchor", {0.0, 0.0, 0.0}).unit("m")
+    spec.param_array("anchor", {0.0, 0.0, 0.0}).unit("m").finite()
         .doc("anchor point p0 of the spring, in W (rest position without forces)");
     spec.param_double("gravity", 0.0).unit("m/s^2").range(0.0, 1000.0)
         .doc("gravitational acceleration g along -z of W; 0 = none");
@@ -94,21 +90,7 @@ class MsdPlant final : public Plant {
     const double damping = params.get_double("damping");
     const double gravity = params.get_double("gravity");
     const std::span<const double> anchor = params.get_array("anchor");
-    if (!(mass > 0.0) || !std::isfinite(mass))
-      throw ConfigError("mass = " + text(mass) + " kg must be finite and > 0");
-    if (!(stiffness >= 0.0) || !std::isfinite(stiffness))
-      throw ConfigError("stiffness = " + text(stiffness) + " N/m must be finite and >= 0");
-    if (!(damping >= 0.0) || !std::isfinite(damping))
-      throw ConfigError("damping = " + text(damping) + " N s/m must be finite and >= 0");
-    if (!std::isfinite(gravity))
-      throw ConfigError("gravity = " + text(gravity) + " m/s^2 must be finite");
-    if (anchor.size() != 3)
-      throw ConfigError("anchor has " + std::to_string(anchor.size()) + " values, expected 3");
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!std::isfinite(anchor[i]))
-        throw ConfigError("anchor[" + std::to_string(i) + "] = " + text(anchor[i]) +
-                          " m must be finite");
-    }
+    // Each value meets its declaration (the executive checked it).
     dynamics_.inv_mass = 1.0 / mass;
     dynamics_.stiffness = stiffness;
     dynamics_.damping = damping;
@@ -136,7 +118,7 @@ class MsdPlant final : public Plant {
       for (std::size_t i = 0; i < x0_.size(); ++i) {
         if (!std::isfinite(x0_[i]))
           throw ConfigError("initial state component " + std::to_string(i) + " = " +
-                            text(x0_[i]) + " is not finite");
+                            format_double(x0_[i]) + " is not finite");
       }
     }
   }
@@ -227,7 +209,7 @@ class MsdPlant final : public Plant {
       w.f[i] = f_ext_[i];
       w.tau[i] = 0.0;
     }
-    w.frame = 0.0;  // W
+    w.frame = kWrenchInWorld;
   }
 
   bool fail(const char* why) noexcept {

@@ -13,13 +13,13 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 
 namespace omniexec {
 namespace {
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 std::string config_error(const std::string& params_yaml) {
   try {
@@ -87,7 +87,7 @@ TEST(MsdPlant, RefusesBadParameters) {
   expect_contains(e, "mass");
   expect_contains(e, "-1");
   e = config_error("{mass: 0}");
-  expect_contains(e, "mass = 0");
+  expect_contains(e, "params.mass: 0 is outside (0, inf], finite (parameter 'mass' of plugin msd, unit kg)");
   e = config_error("{stiffness: -2.5}");
   expect_contains(e, "stiffness");
   expect_contains(e, "-2.5");

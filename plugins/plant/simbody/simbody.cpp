@@ -40,6 +40,7 @@
 #include <sstream>
 #include <string>
 
+#include "omniexec/format.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniquad/actuators.hpp"
 #include "omniquad/contact.hpp"
@@ -64,12 +65,7 @@ static_assert(sb::kArms == kRotors, "the Simbody model has one arm group per rot
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxStepsPerTick = 1000;
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+using omniexec::format_double;
 
 // What drives the multibody model, on the shared models: the actuator
 // values of omniquad::ActuatorModels (the cvode plant's own code), the held
@@ -134,6 +130,7 @@ class SimbodyPlant final : public Plant {
         "model), with the shared rotor and servo models, contact law and sensor noise");
     omniquad::declare_plant_interface(spec);
     spec.param_string("integrator", "semi_explicit_euler")
+        .one_of({"semi_explicit_euler", "runge_kutta_2", "runge_kutta_3", "runge_kutta_merson"})
         .doc("Simbody fixed-step integrator: semi_explicit_euler (1 evaluation per step), "
              "runge_kutta_2 (2), runge_kutta_3 (3) or runge_kutta_merson (5); see README");
     spec.param_int("steps_per_tick", 1).unit("1").range(1, kMaxStepsPerTick)
@@ -145,13 +142,13 @@ class SimbodyPlant final : public Plant {
   void configure(const Params& params, const Ports& ports, const ConfigContext& ctx) override {
     vehicle_ = omniquad::read_vehicle_params(params, omniquad::kAll);
     if (!(ctx.base_rate_hz > 0.0) || !std::isfinite(ctx.base_rate_hz))
-      throw ConfigError("base rate " + text(ctx.base_rate_hz) + " Hz must be finite and > 0");
+      throw ConfigError("base rate " + format_double(ctx.base_rate_hz) + " Hz must be finite and > 0");
     period_ = 1.0 / ctx.base_rate_hz;
     actuators_.configure(vehicle_.rotor, vehicle_.servo, period_);  // throws for a long dead time
 
     const double gravity = params.get_double("gravity");
     if (!std::isfinite(gravity) || gravity < 0.0)
-      throw ConfigError("gravity = " + text(gravity) + " m/s^2 must be finite and >= 0");
+      throw ConfigError("gravity = " + format_double(gravity) + " m/s^2 must be finite and >= 0");
     drive_.vehicle = &vehicle_;
     drive_.actuators = &actuators_;
     const omniquad::DragAndNoise drag_and_noise = omniquad::read_drag_and_noise(params);
@@ -169,31 +166,18 @@ class SimbodyPlant final : public Plant {
     hover_speed_ = std::sqrt(mass * gravity / (4.0 * vehicle_.rotor.k_f));
     if (start_at_hover_ && hover_speed_ > vehicle_.rotor.omega_max) {
       throw ConfigError("start_at_hover: the hover speed sqrt(m g / (4 k_f)) = " +
-                        text(hover_speed_) + " rad/s (m = " + text(mass) + " kg, g = " +
-                        text(gravity) + " m/s^2, k_f = " + text(vehicle_.rotor.k_f) +
-                        ") exceeds rotor_omega_max = " + text(vehicle_.rotor.omega_max) +
+                        format_double(hover_speed_) + " rad/s (m = " + format_double(mass) + " kg, g = " +
+                        format_double(gravity) + " m/s^2, k_f = " + format_double(vehicle_.rotor.k_f) +
+                        ") exceeds rotor_omega_max = " + format_double(vehicle_.rotor.omega_max) +
                         " rad/s");
     }
 
     sb::SolverConfig solver;
-    const std::string& integrator = params.get_string("integrator");
-    if (integrator == "semi_explicit_euler") {
-      solver.integrator = sb::IntegratorKind::kSemiExplicitEuler;
-    } else if (integrator == "runge_kutta_2") {
-      solver.integrator = sb::IntegratorKind::kRungeKutta2;
-    } else if (integrator == "runge_kutta_3") {
-      solver.integrator = sb::IntegratorKind::kRungeKutta3;
-    } else if (integrator == "runge_kutta_merson") {
-      solver.integrator = sb::IntegratorKind::kRungeKuttaMerson;
-    } else {
-      throw ConfigError("integrator = '" + integrator +
-                        "' is not one of: semi_explicit_euler, runge_kutta_2, runge_kutta_3, "
-                        "runge_kutta_merson");
-    }
-    const std::int64_t steps = params.get_int("steps_per_tick");
-    if (steps < 1 || steps > kMaxStepsPerTick)
-      throw ConfigError("steps_per_tick = " + std::to_string(steps) + " is outside [1, " +
-                        std::to_string(kMaxStepsPerTick) + "]");
+    static constexpr sb::IntegratorKind kIntegrators[] = {  // in the order of the declaration's one_of
+        sb::IntegratorKind::kSemiExplicitEuler, sb::IntegratorKind::kRungeKutta2, sb::IntegratorKind::kRungeKutta3,
+        sb::IntegratorKind::kRungeKuttaMerson};
+    solver.integrator = kIntegrators[params.get_choice("integrator")];
+    const std::int64_t steps = params.get_int("steps_per_tick");  // in [1, kMaxStepsPerTick], declared
     solver.step = period_ / static_cast<double>(steps);
 
     sb::VehicleModelConfig model;
@@ -237,9 +221,9 @@ class SimbodyPlant final : public Plant {
       const double qn = std::sqrt(x0_.q_WB[0] * x0_.q_WB[0] + x0_.q_WB[1] * x0_.q_WB[1] +
                                   x0_.q_WB[2] * x0_.q_WB[2] + x0_.q_WB[3] * x0_.q_WB[3]);
       if (!(qn > 1e-6))
-        throw ConfigError("initial_state.q_WB = [" + text(x0_.q_WB[0]) + ", " +
-                          text(x0_.q_WB[1]) + ", " + text(x0_.q_WB[2]) + ", " +
-                          text(x0_.q_WB[3]) + "] has norm " + text(qn) + ": not a rotation");
+        throw ConfigError("initial_state.q_WB = [" + format_double(x0_.q_WB[0]) + ", " +
+                          format_double(x0_.q_WB[1]) + ", " + format_double(x0_.q_WB[2]) + ", " +
+                          format_double(x0_.q_WB[3]) + "] has norm " + format_double(qn) + ": not a rotation");
       for (double& q : x0_.q_WB) q /= qn;
     }
   }
@@ -300,7 +284,7 @@ class SimbodyPlant final : public Plant {
   static double check_finite(const char* field, int i, double v) {
     if (!std::isfinite(v))
       throw ConfigError(std::string("initial_state.") + field + "[" + std::to_string(i) +
-                        "] = " + text(v) + " is not finite");
+                        "] = " + format_double(v) + " is not finite");
     return v;
   }
 
@@ -311,18 +295,7 @@ class SimbodyPlant final : public Plant {
     Vec3 f = Vec3::Zero();
     Vec3 tau = Vec3::Zero();
     bool in_body = false;
-    if (ext_ != nullptr) {
-      f = ConstMap3(ext_->f);
-      tau = ConstMap3(ext_->tau);
-      const bool frame_ok = ext_->frame == 0.0 || ext_->frame == 1.0;
-      if (!f.allFinite() || !tau.allFinite() || !frame_ok) {
-        ++nonfinite_wrenches_;
-        f.setZero();
-        tau.setZero();
-      } else {
-        in_body = ext_->frame == 1.0;
-      }
-    }
+    if (ext_ != nullptr && !omniquad::wrench_as_given(*ext_, f, tau, in_body)) ++nonfinite_wrenches_;
     drive_.ext_f = f;
     drive_.ext_tau = tau;
     drive_.ext_in_body = in_body;

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "omniexec/scratch.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "simbody_vehicle.hpp"
 
 #include "support/alloc_counter.hpp"  // the counting allocator (tests/support)
@@ -55,12 +55,12 @@ struct Counts {
 };
 
 std::vector<Counts> plugin_allocations(const std::string& integrator) {
-  testing::HarnessOptions o;
+  HarnessOptions o;
   o.vehicle_file = OMNIEXEC_SOURCE_DIR "/scenarios/vehicles/omniquad.yaml";
   o.initial_state.p_WB[2] = 1.0;
   o.initial_state.q_WB[0] = 1.0;
   o.has_initial_state = true;
-  testing::PluginHarness h("simbody",
+  PluginHarness h("simbody",
                            "{integrator: " + integrator +
                                ", contact_enabled: true, wall_point: [0.25, 0, 0], "
                                "noise_position: 0.001, noise_attitude: 0.001}",

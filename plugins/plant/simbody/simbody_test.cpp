@@ -24,14 +24,14 @@
 #include <vector>
 
 #include "omniexec/plugin.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "simbody_vehicle.hpp"
 
 namespace omniexec {
 namespace {
 
-using testing::HarnessOptions;
-using testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 constexpr double kMass = 2.1;     // kg
 constexpr double kKf = 2.585e-6;  // N s^2/rad^2
@@ -599,8 +599,8 @@ TEST(SimbodyPlant, NonFiniteStateFails) {
 
 TEST(SimbodyPlant, Refusals) {
   expect_contains(config_error("simbody", "{integrator: rk4}"),
-                  "integrator = 'rk4' is not one of: semi_explicit_euler, runge_kutta_2, "
-                  "runge_kutta_3, runge_kutta_merson");
+                  "params.integrator: 'rk4' is not one of semi_explicit_euler, runge_kutta_2, "
+                  "runge_kutta_3, runge_kutta_merson (parameter 'integrator' of plugin simbody)");
   expect_contains(config_error("simbody", "{steps_per_tick: 0}"), "steps_per_tick");
   expect_contains(config_error("simbody", "{rotor_omega_max: 1000}"),
                   "start_at_hover: the hover speed sqrt(m g / (4 k_f)) = 1411.5");

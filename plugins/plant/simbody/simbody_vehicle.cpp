@@ -20,6 +20,7 @@
 
 #include <Simbody.h>
 
+#include "omniexec/format.hpp"
 #include "omniexec/scratch.hpp"
 
 #include <algorithm>
@@ -47,18 +48,14 @@ constexpr std::size_t kScratchBytes = 64 * 1024;
 // number of steps; a stray one more would be a bug, not a reason to spin).
 constexpr long kMaxStepsPerAdvance = 1000000;
 
-std::string text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+using omniexec::format_double;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
 void require_positive(double v, const char* name, const char* unit) {
-  require(std::isfinite(v) && v > 0.0, std::string(name) + " = " + text(v) + " " + unit +
+  require(std::isfinite(v) && v > 0.0, std::string(name) + " = " + format_double(v) + " " + unit +
                                            " must be finite and > 0");
 }
 
@@ -255,16 +252,16 @@ VehicleModel::VehicleModel(const VehicleModelConfig& c, const SolverConfig& solv
   for (int k = 0; k < 3; ++k) {
     require_positive(c.base_inertia[k], "body_inertia", "kg m^2");
     require_positive(c.arm_group_inertia[k], "arm_group_inertia", "kg m^2");
-    require(std::isfinite(c.stick_tip_B[k]), "stick tip " + text(c.stick_tip_B[k]) +
+    require(std::isfinite(c.stick_tip_B[k]), "stick tip " + format_double(c.stick_tip_B[k]) +
                                                  " m is not finite");
   }
   require(std::isfinite(c.rotor_distance) && std::isfinite(c.arm_group_com),
-          "arm_length = " + text(c.rotor_distance) + " m, arm_group_com = " +
-              text(c.arm_group_com) + " m must be finite");
+          "arm_length = " + format_double(c.rotor_distance) + " m, arm_group_com = " +
+              format_double(c.arm_group_com) + " m must be finite");
   require(std::isfinite(c.gravity) && c.gravity >= 0.0,
-          "gravity = " + text(c.gravity) + " m/s^2 must be finite and >= 0");
+          "gravity = " + format_double(c.gravity) + " m/s^2 must be finite and >= 0");
   require_positive(solver.step, "integrator step", "s");
-  for (double th : c.arm_angle) require(std::isfinite(th), "arm angle " + text(th) + " rad");
+  for (double th : c.arm_angle) require(std::isfinite(th), "arm angle " + format_double(th) + " rad");
 
   auto impl = std::make_unique<Impl>(c, solver, drive);
   Impl& m = *impl;

@@ -4,7 +4,7 @@
 // on OMNIEXEC_PLUGIN_PATH (CTest sets it to this build folder), its
 // parameters are validated exactly as a scenario's would be.
 #include <gtest/gtest.h>
-#include <omniexec/testing.hpp>
+#include <omniexec/plugin_harness.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -15,8 +15,8 @@ namespace {
 
 using omniexec::ConfigError;
 using omniexec::Scalar;
-using omniexec::testing::HarnessOptions;
-using omniexec::testing::PluginHarness;
+using omniexec::HarnessOptions;
+using omniexec::PluginHarness;
 
 constexpr double kTol = 1e-12;
 

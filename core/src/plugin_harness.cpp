@@ -3,13 +3,13 @@
 #include <map>
 
 #include "loader.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "params.hpp"
 #include "omniexec/format.hpp"
 #include "port_table.hpp"
 #include "yaml_reader.hpp"
 
-namespace omniexec::testing {
+namespace omniexec {
 
 struct PluginHarness::Impl {
   PluginLoader loader;
@@ -132,4 +132,4 @@ const PluginDescriptor& PluginHarness::descriptor() const { return impl_->lib->d
 Task* PluginHarness::task() { return impl_->task.get(); }
 Plant* PluginHarness::plant() { return impl_->plant.get(); }
 
-}  // namespace omniexec::testing
+}  // namespace omniexec

@@ -1,10 +1,12 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 //
-// Test harness for one plugin: loads it through the real loader (same search
-// path as the executive), validates its parameters exactly as the scenario
-// loader does (YAML text, vehicle file defaults, ranges), and binds its ports
-// to storage the test reads and writes. Used by every plugin's own test and
-// usable by out-of-tree plugins.
+// A host for one plugin outside a scenario: loads it through the real loader
+// (same search path as the executive), validates its parameters exactly as
+// the scenario loader does (YAML text, vehicle file defaults, ranges), and
+// binds its ports to storage of its own that the caller reads and writes.
+// Used by every plugin's own test, by out-of-tree plugins' tests, and by
+// programs that drive one plugin (omniexec-joystick drives the operator and
+// haptic plugins, the vehicle tool's envelope drives the allocator).
 #pragma once
 
 #include <cstdint>
@@ -14,7 +16,7 @@
 
 #include "omniexec/plugin.hpp"
 
-namespace omniexec::testing {
+namespace omniexec {
 
 struct HarnessOptions {
   double base_rate_hz = 1000.0;
@@ -69,4 +71,4 @@ class PluginHarness {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace omniexec::testing
+}  // namespace omniexec

@@ -1,6 +1,6 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 //
-// `omniexec envelope VEHICLE.yaml`: which body wrenches the vehicle reaches
+// `omniexec-omniquad envelope VEHICLE.yaml`: which body wrenches the vehicle reaches
 // through its allocator, within rotor-speed and servo-angle limits.
 //
 // Three sets, each a 3D slice of the 6D wrench space (docs/envelope.md):
@@ -33,9 +33,9 @@
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
+#include "output.hpp"
 #include "gnuplot.hpp"
-#include "omniexec/testing.hpp"
+#include "omniexec/plugin_harness.hpp"
 #include "omniquad/vehicle.hpp"
 #include "params.hpp"
 #include "yaml_reader.hpp"
@@ -97,7 +97,7 @@ class Envelope {
       in.f[k] = w[k];
       in.tau[k] = w[3 + k];
     }
-    in.frame = 1.0;
+    in.frame = kWrenchInBody;
     harness_.step();
     const auto& out = harness_.output<ActuatorCommand>("actuator_cmd");
     const Vec6 made = omniquad::wrench_from_actuators(vehicle_, out.omega, out.alpha);
@@ -138,13 +138,13 @@ class Envelope {
   }
 
  private:
-  static omniexec::testing::HarnessOptions options(const std::string& vehicle) {
-    omniexec::testing::HarnessOptions o;
+  static omniexec::HarnessOptions options(const std::string& vehicle) {
+    omniexec::HarnessOptions o;
     o.vehicle_file = vehicle;
     return o;
   }
   omniquad::VehicleParams vehicle_;
-  omniexec::testing::PluginHarness harness_;
+  omniexec::PluginHarness harness_;
 
  public:
   const double tol_;  ///< N or N m: wrench error accepted when the allocator flags a clip
@@ -279,7 +279,7 @@ std::string pct(double ours, double paper) { return num(100.0 * (ours - paper) /
 
 int envelope(const EnvelopeArgs& args) {
   if (args.samples < 1 || args.samples > 10000000) {
-    std::fprintf(stderr, "omniexec: envelope: --samples %d is outside [1, 10000000]\n", args.samples);
+    std::fprintf(stderr, "omniexec-omniquad: envelope: --samples %d is outside [1, 10000000]\n", args.samples);
     return kExitBadInput;
   }
   // The vehicle file: YAML errors with file:line:col, then every vehicle
@@ -297,14 +297,14 @@ int envelope(const EnvelopeArgs& args) {
     vehicle = omniquad::read_vehicle_params(ps, omniquad::kAll);
     env = std::make_unique<Envelope>(args, vehicle);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "omniexec: envelope: %s\n", e.what());
+    std::fprintf(stderr, "omniexec-omniquad: envelope: %s\n", e.what());
     return kExitBadInput;
   }
   const fs::path out = args.out.empty() ? fs::path("out") / "envelope" : fs::path(args.out);
   std::error_code ec;
   fs::create_directories(out / "plots", ec);
   if (ec) {
-    std::fprintf(stderr, "omniexec: envelope: cannot create %s: %s\n", out.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "omniexec-omniquad: envelope: cannot create %s: %s\n", out.c_str(), ec.message().c_str());
     return kExitBadInput;
   }
 
@@ -394,13 +394,13 @@ int envelope(const EnvelopeArgs& args) {
   std::string error;
   if (!write_file_atomic(out / "envelope.json", j.str(), error) ||
       !write_file_atomic(out / "envelope.md", md.str(), error)) {
-    std::fprintf(stderr, "omniexec: envelope: %s\n", error.c_str());
+    std::fprintf(stderr, "omniexec-omniquad: envelope: %s\n", error.c_str());
     return kExitFailed;
   }
   if (!args.no_plots) {
     for (const auto& s : sets) {
       if (!write_plot(s, out, error)) {
-        std::fprintf(stderr, "omniexec: envelope: %s\n", error.c_str());
+        std::fprintf(stderr, "omniexec-omniquad: envelope: %s\n", error.c_str());
         return kExitFailed;
       }
     }

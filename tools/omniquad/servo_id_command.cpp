@@ -7,7 +7,7 @@
 #include <exception>
 #include <vector>
 
-#include "commands.hpp"
+#include "output.hpp"
 #include "servo_id.hpp"
 
 namespace omniexec::cli {
@@ -19,7 +19,7 @@ int servo_id(const ServoIdArgs& args) {
     const char* end = args.servo.data() + args.servo.size();
     const auto [p, ec] = std::from_chars(args.servo.data(), end, servo);
     if (ec != std::errc() || p != end || servo < 0) {
-      std::fprintf(stderr, "omniexec: servo-id: --servo '%s' is not a servo index (0, 1, ...) or 'all'\n",
+      std::fprintf(stderr, "omniexec-omniquad: servo-id: --servo '%s' is not a servo index (0, 1, ...) or 'all'\n",
                    args.servo.c_str());
       return kExitBadInput;
     }
@@ -54,7 +54,7 @@ int servo_id(const ServoIdArgs& args) {
     std::printf("%s", sid::format_fits(log, fits, notes).c_str());
     return kExitOk;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "omniexec: servo-id: %s\n", e.what());
+    std::fprintf(stderr, "omniexec-omniquad: servo-id: %s\n", e.what());
     return kExitBadInput;
   }
 }

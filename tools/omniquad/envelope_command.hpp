@@ -1,5 +1,5 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
-// `omniexec envelope`: the wrench envelope of the tilt-rotor quadrotor through
+// `omniexec-omniquad envelope`: the wrench envelope of the tilt-rotor quadrotor through
 // its real allocator plugin (docs/envelope.md).
 #pragma once
 

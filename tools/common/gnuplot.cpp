@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "commands.hpp"
+#include "output.hpp"
 
 extern char** environ;
 

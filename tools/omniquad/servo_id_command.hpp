@@ -1,5 +1,5 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
-// `omniexec servo-id`: fit the servo model to a command/angle log and print a
+// `omniexec-omniquad servo-id`: fit the servo model to a command/angle log and print a
 // `servo:` block for the vehicle file (tools/servo_id/servo_id.hpp).
 #pragma once
 
