@@ -14,6 +14,10 @@ endif()
 option(OMNIEXEC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OMNIEXEC_BUILD_TESTS "Build the test suite" ON)
 option(OMNIEXEC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer harnesses (tests/fuzz, docs/fuzzing.md): clang only; everything is
+# built with the fuzzer's coverage instrumentation and ASan + UBSan, the
+# harness programs link libFuzzer. Configure a folder of its own (tools/fuzz).
+option(OMNIEXEC_FUZZ "Build the libFuzzer harnesses (clang; ASan + UBSan)" OFF)
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/, lib/, lib/omniexec/plugins/.
@@ -27,9 +31,25 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
 
 # -Wno-restrict: g++ 12 reports false positives inside std::string concatenation (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wpedantic -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(OMNIEXEC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OMNIEXEC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OMNIEXEC_FUZZ needs clang for C and C++ (libFuzzer): "
+      "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++, or tools/fuzz")
+  endif()
+  if(OMNIEXEC_SANITIZE)
+    message(FATAL_ERROR "OMNIEXEC_FUZZ already builds with ASan + UBSan: leave OMNIEXEC_SANITIZE off")
+  endif()
+  # Coverage instrumentation without libFuzzer's main() for every target;
+  # the harnesses (tests/fuzz) link -fsanitize=fuzzer. UBSan reports are
+  # fatal (halt_on_error); float-cast-overflow alone is recoverable, so that
+  # tests/fuzz/ubsan-pending.supp can hold back a pending one.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined -fsanitize-recover=float-cast-overflow)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -47,7 +67,8 @@ if(OMNIEXEC_BUILD_TESTS)
   find_package(GTest REQUIRED)
   # The counting global allocator of the allocation tests (tests/support).
   add_library(omniexec_alloc_counter OBJECT tests/support/alloc_counter.cpp)
-  target_include_directories(omniexec_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(omniexec_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests
+    PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # replace_operator_new.inc
   target_link_libraries(omniexec_alloc_counter PUBLIC omniexec_core)  # omniexec/scratch.hpp
   # Export the program's operator new/delete (every form), so that all of
   # them, not only those some library happens to reference, replace the
@@ -61,6 +82,10 @@ add_subdirectory(plugins)
 add_subdirectory(tools)
 if(OMNIEXEC_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(OMNIEXEC_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # find_package(omniexec) for plugins built out of tree: omniexec::sdk (the

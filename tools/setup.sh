@@ -4,7 +4,8 @@
 # Install what is missing (Debian 12 packages, via apt-get; idempotent) and
 # build omniexec into the folder tools/build-dir prints (beside the checkout,
 # or $OMNIEXEC_BUILD_DIR). Run by run-demo
-# and run-tests; can be run alone.
+# and run-tests; can be run alone. `tools/setup.sh --packages` installs the
+# packages only (tools/fuzz, which builds a folder of its own).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="$("$ROOT/tools/build-dir")"
@@ -17,6 +18,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libbenchmark-dev
   gnuplot-nox rt-tests
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()
@@ -31,6 +33,10 @@ if ((${#missing[@]})); then
   if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+if [ "${1:-}" = "--packages" ]; then
+  exit 0
 fi
 
 if [ ! -f "$BUILD/build.ninja" ]; then

@@ -23,7 +23,7 @@ target_include_directories(omniexec_cvode PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(omniexec_cvode PRIVATE SUNDIALS::cvode_static SUNDIALS::nvecserial_static)
 target_link_options(omniexec_cvode PRIVATE -Wl,--exclude-libs,ALL)
-if(NOT OMNIEXEC_SANITIZE)
+if(NOT OMNIEXEC_SANITIZE AND NOT OMNIEXEC_FUZZ)
   # Self-contained: every symbol resolved at link time (the sanitizer
   # runtimes leave some to the executable).
   target_link_options(omniexec_cvode PRIVATE -Wl,--no-undefined)

@@ -1,0 +1,11 @@
+# A record rate so small that base rate / rate (1e303) overflows int64 in the
+# record divisor: undefined behaviour (float-cast-overflow) instead of a refusal.
+name: record_rate_tiny
+duration: 1
+plant: msd
+signals:
+  reference: {type: reference}
+  external_wrench: {type: wrench}
+tasks:
+  controller: pid
+record: {rate: 1e-300}
