@@ -91,6 +91,15 @@ std::string Executive::Impl::failure_text() const {
   return "";
 }
 
+RealtimeOptions realtime_options(const RealtimeConfig& c) {
+  RealtimeOptions o;
+  o.priority = c.priority;
+  o.cpu = c.cpu;
+  o.lock_memory = c.lock_memory;
+  o.prefault_heap_bytes = static_cast<std::size_t>(c.prefault_heap_mb * 1024 * 1024);
+  return o;
+}
+
 Executive::Executive(Scenario scenario, PluginLoader& loader, ExecutiveOptions options)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -197,13 +206,7 @@ void Executive::start(const std::string& log_path) {
     }
   }
   if (m.clock->paced()) {
-    const RealtimeConfig& c = m.scenario.realtime;
-    RealtimeOptions o;
-    o.priority = c.priority;
-    o.cpu = c.cpu;
-    o.lock_memory = c.lock_memory;
-    o.prefault_heap_bytes = static_cast<std::size_t>(c.prefault_heap_mb * 1024 * 1024);
-    m.rt_report = apply_realtime(o);
+    m.rt_report = apply_realtime(realtime_options(m.scenario.realtime));
     if (m.scenario.require_realtime && !m.rt_report.all_granted()) {
       std::string why;
       for (const auto& r : m.rt_report.refusals) why += "\n  " + r;

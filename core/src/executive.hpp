@@ -58,6 +58,10 @@ class TickObserver {
   virtual bool backlogged() const noexcept { return false; }
 };
 
+/// What the scenario's `realtime:` section asks of the operating system
+/// (apply_realtime(), clock.hpp).
+RealtimeOptions realtime_options(const RealtimeConfig& config);
+
 /// Choices of the program that builds the executive, not of the scenario.
 struct ExecutiveOptions {
   /// Stop the run at the first non-finite task output, plant input or plant

@@ -256,47 +256,11 @@ bool scratch_give_back(void* p) noexcept {
 // from the heap, as omniexec/scratch.hpp says.
 #if !defined(__SANITIZE_ADDRESS__)
 
-using omniexec::release;
-using omniexec::scratch_or_heap;
+namespace {
+void* replacement_allocate(std::size_t n, std::size_t align) { return omniexec::scratch_or_heap(n, align); }
+void replacement_release(void* p) noexcept { omniexec::release(p); }
+}  // namespace
 
-void* operator new(std::size_t n) { return scratch_or_heap(n, omniexec::kDefaultAlign); }
-void* operator new[](std::size_t n) { return scratch_or_heap(n, omniexec::kDefaultAlign); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  return scratch_or_heap(n, std::max(static_cast<std::size_t>(a), omniexec::kDefaultAlign));
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return ::operator new(n, a); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return ::operator new(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
-  return ::operator new(n, t);
-}
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try {
-    return ::operator new(n, a);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t& t) noexcept {
-  return ::operator new(n, a, t);
-}
-
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
+#include "replace_operator_new.inc"
 
 #endif  // !__SANITIZE_ADDRESS__

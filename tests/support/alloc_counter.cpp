@@ -47,35 +47,24 @@ void release(void* p) {
 }
 }  // namespace
 
-void* operator new(std::size_t n) {
-  if (void* p = from_scratch(n, __STDCPP_DEFAULT_NEW_ALIGNMENT__)) return p;
-  note_allocation();
-  if (void* p = raw_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (void* p = from_scratch(n, __STDCPP_DEFAULT_NEW_ALIGNMENT__)) return p;
-  note_allocation();
-  return raw_malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (void* p = from_scratch(n, static_cast<std::size_t>(a))) return p;
+namespace {
+void* replacement_allocate(std::size_t n, std::size_t align) {
+  if (void* p = from_scratch(n, align)) return p;
   note_allocation();
   void* p = nullptr;
-  if (posix_memalign(&p, static_cast<std::size_t>(a), n ? n : 1) != 0) throw std::bad_alloc();
+  if (align <= __STDCPP_DEFAULT_NEW_ALIGNMENT__) {
+    p = raw_malloc(n ? n : 1);
+  } else if (posix_memalign(&p, align, n ? n : 1) != 0) {
+    p = nullptr;
+  }
+  if (p == nullptr) throw std::bad_alloc();
   return p;
 }
-void* operator new[](std::size_t n, std::align_val_t a) { return ::operator new(n, a); }
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { release(p); }
+void replacement_release(void* p) noexcept { release(p); }
+}  // namespace
+
+// Every form, as libomniexec replaces them (core/src/replace_operator_new.inc).
+#include "replace_operator_new.inc"
 
 #if !defined(__SANITIZE_ADDRESS__)
 // C allocations too (CVODE and other C code call malloc directly). The

@@ -109,26 +109,13 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
 int run(const RunArgs& args) {
   install_signal_handlers();
   PluginLoader loader;
-  std::unique_ptr<Executive> exec;
-  Scenario scenario;
   std::vector<std::string> sets = args.sets;
   if (!args.clock.empty()) sets.push_back("clock=" + args.clock);
-  try {
-    scenario = load_scenario(args.scenario, sets);
-    for (const auto& w : scenario.warnings) std::fprintf(stderr, "omniexec: warning: %s\n", w.c_str());
-    exec = std::make_unique<Executive>(scenario, loader);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "omniexec: %s\n", e.what());
-    return kExitBadInput;
-  }
+  std::unique_ptr<Executive> exec = build_run(args.scenario, sets, loader);
+  if (!exec) return kExitBadInput;
+  const Scenario& scenario = exec->scenario();
   const fs::path out = args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) {
-    std::fprintf(stderr, "omniexec: cannot create output folder %s: %s\n", out.c_str(),
-                 ec.message().c_str());
-    return kExitBadInput;
-  }
+  if (!make_output_folder(out)) return kExitBadInput;
   try {
     exec->start(args.no_log ? std::string() : (out / "log.csv").string());
   } catch (const ScenarioError& e) {  // require_realtime refused
@@ -137,9 +124,6 @@ int run(const RunArgs& args) {
   } catch (const std::exception& e) {  // the log could not be created
     std::fprintf(stderr, "omniexec: %s\n", e.what());
     return kExitFailed;
-  }
-  for (const auto& why : exec->swap_refusals()) {
-    std::fprintf(stderr, "omniexec: warning: %s\n", why.c_str());
   }
   for (const auto& why : exec->realtime_report().refusals) {
     std::fprintf(stderr, "omniexec: realtime: %s\n", why.c_str());
@@ -242,13 +226,34 @@ int run(const RunArgs& args) {
   return r.ok ? kExitOk : kExitFailed;
 }
 
-int check(const std::string& file, const std::vector<std::string>& sets) {
-  PluginLoader loader;
+std::unique_ptr<Executive> build_run(const std::string& file, const std::vector<std::string>& sets,
+                                     PluginLoader& loader) {
   try {
     Scenario s = load_scenario(file, sets);
     for (const auto& w : s.warnings) std::fprintf(stderr, "omniexec: warning: %s\n", w.c_str());
-    Executive exec(s, loader);
-    for (const auto& why : exec.swap_refusals()) std::fprintf(stderr, "omniexec: warning: %s\n", why.c_str());
+    auto exec = std::make_unique<Executive>(std::move(s), loader);
+    for (const auto& why : exec->swap_refusals()) std::fprintf(stderr, "omniexec: warning: %s\n", why.c_str());
+    return exec;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "omniexec: %s\n", e.what());
+    return nullptr;
+  }
+}
+
+bool make_output_folder(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) std::fprintf(stderr, "omniexec: cannot create output folder %s: %s\n", out.c_str(), ec.message().c_str());
+  return !ec;
+}
+
+int check(const std::string& file, const std::vector<std::string>& sets) {
+  PluginLoader loader;
+  const std::unique_ptr<Executive> built = build_run(file, sets, loader);
+  if (!built) return kExitBadInput;
+  try {
+    const Executive& exec = *built;
+    const Scenario& s = exec.scenario();
     // dds: the checks `run` makes when it creates the bridge (dds_bridge.hpp), same message, exit code 2.
     std::string dds;
     if (s.dds.enabled) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ int run(const RunArgs& args);
 namespace omniexec {
 struct Scenario;
 struct RunSummary;
+class Executive;
+class PluginLoader;
 }  // namespace omniexec
 namespace omniexec::cli {
 
@@ -37,6 +40,15 @@ bool write_tables(const Scenario& s, const RunSummary& r, const std::filesystem:
 bool write_plots(const Scenario& s, const std::vector<std::string>& columns,
                  const std::filesystem::path& out, std::string& error);
 
+/// Load `file` with `sets` and build its executive, printing the loader's
+/// warnings (and refused swaps) on stderr; on bad input print the reason and
+/// return nullptr (the caller exits with kExitBadInput). Used by run, check
+/// and timing.
+std::unique_ptr<Executive> build_run(const std::string& file, const std::vector<std::string>& sets,
+                                     PluginLoader& loader);
+/// Create the output folder `out` (and its parents); false, with the reason
+/// printed, when it cannot.
+bool make_output_folder(const std::filesystem::path& out);
 int check(const std::string& scenario, const std::vector<std::string>& sets);
 int plugins(const std::string& name, bool show_path);
 

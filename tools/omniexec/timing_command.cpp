@@ -118,30 +118,13 @@ int timing(const TimingArgs& args) {
   if (args.priority > 0) sets.push_back("realtime.priority=" + std::to_string(args.priority));
   if (args.cpu >= -1) sets.push_back("realtime.cpu=" + std::to_string(args.cpu));
   PluginLoader loader;
-  Scenario scenario;
-  std::unique_ptr<Executive> exec;
-  try {
-    scenario = load_scenario(args.scenario, sets);
-    for (const auto& w : scenario.warnings) std::fprintf(stderr, "omniexec: warning: %s\n", w.c_str());
-    exec = std::make_unique<Executive>(scenario, loader);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "omniexec: %s\n", e.what());
-    return kExitBadInput;
-  }
+  std::unique_ptr<Executive> exec = build_run(args.scenario, sets, loader);
+  if (!exec) return kExitBadInput;
+  const Scenario& scenario = exec->scenario();
   const fs::path out = args.out.empty() ? fs::path("out") / "timing" : fs::path(args.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) {
-    std::fprintf(stderr, "omniexec: cannot create %s: %s\n", out.c_str(), ec.message().c_str());
-    return kExitBadInput;
-  }
+  if (!make_output_folder(out)) return kExitBadInput;
   const RealtimeConfig& c = scenario.realtime;
-  RealtimeOptions o;
-  o.priority = c.priority;
-  o.cpu = c.cpu;
-  o.lock_memory = c.lock_memory;
-  o.prefault_heap_bytes = static_cast<std::size_t>(c.prefault_heap_mb * 1024 * 1024);
-  const RealtimeReport granted = apply_realtime(o);
+  const RealtimeReport granted = apply_realtime(realtime_options(c));
   for (const auto& why : granted.refusals) std::fprintf(stderr, "omniexec: realtime: %s\n", why.c_str());
   if (scenario.require_realtime && !granted.all_granted()) return kExitBadInput;
 
