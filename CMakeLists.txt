@@ -91,6 +91,11 @@ endif()
 # find_package(omniexec) for plugins built out of tree: omniexec::sdk (the
 # public headers and libomniexec), omniexec::cvode, omniexec_add_plugin().
 include(CMakePackageConfigHelpers)
+if(TARGET omniexec_dds_sdk_types)
+  set(OMNIEXEC_CONFIG_DDS ON)
+else()
+  set(OMNIEXEC_CONFIG_DDS OFF)
+endif()
 set_target_properties(omniexec_core PROPERTIES EXPORT_NAME sdk)
 if(TARGET omniexec_cvode)
   set_target_properties(omniexec_cvode PROPERTIES EXPORT_NAME cvode)

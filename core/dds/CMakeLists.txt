@@ -18,8 +18,27 @@ target_link_libraries(omniexec_dds PUBLIC omniexec_internal CycloneDDS::ddsc PRI
 # with default visibility in two modules of one process (AddressSanitizer
 # reports that as an ODR violation).
 set_target_properties(omniexec_dds PROPERTIES C_VISIBILITY_PRESET hidden)
-target_compile_definitions(omniexec_dds PRIVATE
-  OMNIEXEC_DDS_LOOPBACK_XML="${CMAKE_CURRENT_SOURCE_DIR}/loopback.xml"
-  OMNIEXEC_DDS_INSTALLED_XML="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/omniexec/dds/loopback.xml")
 install(TARGETS omniexec_dds LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# The shipped configuration, found at run time beside libomniexec
+# (omniexec/paths.hpp, default_dds_config()): the build tree gets the same
+# share/omniexec/dds/loopback.xml as the install tree.
+configure_file(loopback.xml ${PROJECT_BINARY_DIR}/share/omniexec/dds/loopback.xml COPYONLY)
 install(FILES loopback.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/omniexec/dds)
+
+# omniexec::dds_types, part of the installed SDK: the types compiled once
+# (hidden visibility: every module that links it keeps its own private
+# copy of the type descriptors) and their header installed as
+# <include>/omniexec/dds/omniexec_signals.h, so a plugin built out of tree
+# against the installed omniexec speaks its DDS types (docs/plugins.md).
+get_target_property(OMNIEXEC_DDS_TYPE_SOURCES omniexec_dds_types INTERFACE_SOURCES)
+add_library(omniexec_dds_sdk_types STATIC ${OMNIEXEC_DDS_TYPE_SOURCES})
+set_target_properties(omniexec_dds_sdk_types PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden
+  EXPORT_NAME dds_types)
+target_include_directories(omniexec_dds_sdk_types PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/omniexec/dds>)
+target_link_libraries(omniexec_dds_sdk_types PUBLIC CycloneDDS::ddsc)
+add_library(omniexec::dds_types ALIAS omniexec_dds_sdk_types)
+install(TARGETS omniexec_dds_sdk_types EXPORT omniexecTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/omniexec_signals.h ${CMAKE_CURRENT_SOURCE_DIR}/omniexec_signals.idl
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/omniexec/dds)

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "omniexec/dds_domain.hpp"
+#include "omniexec/paths.hpp"
 #include "omniexec/dds_pairing.hpp"
 #include "omniexec_signals.h"
 #include "recorder.hpp"
@@ -119,18 +120,8 @@ class ScopedTimeshare {
   bool pinned_ = false;
 };
 
-bool readable(const std::string& p) {
-  std::error_code ec;
-  return !p.empty() && std::filesystem::is_regular_file(p, ec);
-}
-
 }  // namespace
 
-std::string dds_default_config_path() {
-  if (readable(OMNIEXEC_DDS_LOOPBACK_XML)) return OMNIEXEC_DDS_LOOPBACK_XML;
-  if (readable(OMNIEXEC_DDS_INSTALLED_XML)) return OMNIEXEC_DDS_INSTALLED_XML;
-  return {};
-}
 
 namespace {
 
@@ -389,7 +380,7 @@ DdsPlan plan_dds(const Executive& exec, const DdsConfig& config, const std::stri
   // CYCLONEDDS_URI > loopback.xml. Cyclone reads it once per domain and
   // process (omniexec/dds_domain.hpp): a dds.config other than the one in
   // force would be ignored, so it is refused.
-  const std::string fallback = dds_default_config_path();
+  const std::string fallback = default_dds_config();
   plan.selection = dds_domain::select(config.domain, config.config.empty() ? std::string() : "file://" + config.config,
                                       fallback.empty() ? std::string() : "file://" + fallback);
   if (!plan.selection.conflict.empty()) {

@@ -101,9 +101,4 @@ class DdsBridge final : public TickObserver {
 /// need not be started.
 std::string dds_check(const Executive& exec, const DdsConfig& config, const std::string& scenario_file);
 
-/// The loopback-only configuration shipped with the bridge (path of
-/// core/dds/loopback.xml in the source tree or the installed copy; "" when
-/// neither exists).
-std::string dds_default_config_path();
-
 }  // namespace omniexec

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <string>
 
+#include "omniexec/paths.hpp"
 #include "dds_bridge.hpp"
 #include "omniexec_signals.h"
 
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
   }
   if (!(rate > 0) || !(seconds > 0) || domain < 0 || domain > 230) return usage();
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {
-    setenv("CYCLONEDDS_URI", ("file://" + omniexec::dds_default_config_path()).c_str(), 1);
+    setenv("CYCLONEDDS_URI", ("file://" + omniexec::default_dds_config()).c_str(), 1);
   }
   const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   if (pp < 0) {

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "omniexec/paths.hpp"
 #include "dds_bridge.hpp"
 #include "executive.hpp"
 #include "timing.hpp"
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {
-    setenv("CYCLONEDDS_URI", ("file://" + omniexec::dds_default_config_path()).c_str(), 1);
+    setenv("CYCLONEDDS_URI", ("file://" + omniexec::default_dds_config()).c_str(), 1);
   }
   std::printf("dds_tick_bench: DdsBridge::on_tick per tick, hover_step paced at 1 kHz, %d ticks per case, ns\n", ticks);
   std::printf("%-44s %7s %8s %8s %9s %8s\n", "case", "ticks", "p50", "p99", "max", "mean");

@@ -81,5 +81,19 @@ code=0
 head -1 "$tmp/out/log.csv" | grep -qF 'setpoint_smooth.value [1]' ||
   fail "log.csv has no column of the lowpass output"
 
+# A plugin that speaks DDS (docs/plugins.md, "A plugin that speaks DDS"),
+# where this omniexec was built with Cyclone DDS: omniexec::dds_types and the
+# installed loopback.xml, from the prefix only.
+if grep -q 'omniexec::dds_types' "$prefix/lib/cmake/omniexec/omniexecTargets.cmake"; then
+  step "configure, build and test tests/out_of_tree/dds_probe against $prefix"
+  cmake -S "$here/dds_probe" -B "$tmp/build_dds" "${args[@]}"
+  cmake --build "$tmp/build_dds"
+  [[ -f $tmp/build_dds/omniexec_plugin_dds_probe.so ]] || fail "no omniexec_plugin_dds_probe.so"
+  OMNIEXEC_PREFIX=$prefix ctest --test-dir "$tmp/build_dds" --output-on-failure ||
+    fail "the DDS plugin's own test failed"
+else
+  echo "(this omniexec was built without Cyclone DDS: no omniexec::dds_types to build against)"
+fi
+
 echo
 echo "out_of_tree_plugin: OK"

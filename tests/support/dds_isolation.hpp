@@ -14,12 +14,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "omniexec/paths.hpp"
 #include "dds_bridge.hpp"
 
 namespace omniexec::test {
 
 inline void use_isolated_loopback() {
-  const std::string uri = "file://" + dds_default_config_path() + ",<Discovery><Tag>omniexec-test-" +
+  const std::string uri = "file://" + default_dds_config() + ",<Discovery><Tag>omniexec-test-" +
                           std::to_string(::getpid()) + "</Tag></Discovery>";
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
 }

@@ -39,7 +39,8 @@
 #include <string>
 #include <vector>
 
-#include "dds_bridge.hpp"  // dds_default_config_path()
+#include "dds_bridge.hpp"
+#include "omniexec/paths.hpp"  // default_dds_config()
 #include "omniexec/dds_pairing.hpp"
 #include "omniexec/plugin_harness.hpp"
 #include "omniexec_signals.h"
@@ -308,7 +309,7 @@ int main(int argc, char** argv) {
   } else if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {
     uri = env;
   } else {
-    const std::string def = omniexec::dds_default_config_path();
+    const std::string def = omniexec::default_dds_config();
     if (def.empty()) return fail("the loopback configuration loopback.xml is not installed; give --config");
     uri = "file://" + def;
     setenv("CYCLONEDDS_URI", uri.c_str(), 1);

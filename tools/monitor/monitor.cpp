@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "dds_bridge.hpp"
+#include "omniexec/paths.hpp"
 #include "monitor_types.hpp"
 #include "omniexec/dds_pairing.hpp"
 
@@ -133,7 +134,7 @@ double percentile_us(std::vector<std::int64_t>& v, double p) {
 
 int run(const std::string& cmd, Options& o) {
   if (const char* env = std::getenv("CYCLONEDDS_URI"); env == nullptr || *env == '\0') {
-    const std::string def = omniexec::dds_default_config_path();
+    const std::string def = omniexec::default_dds_config();
     if (!def.empty()) setenv("CYCLONEDDS_URI", ("file://" + def).c_str(), 1);
   }
   const dds_entity_t pp = dds_create_participant(o.domain, nullptr, nullptr);

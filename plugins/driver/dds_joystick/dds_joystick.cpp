@@ -47,6 +47,7 @@
 
 #include "omniexec/format.hpp"
 #include "omniexec/dds_domain.hpp"
+#include "omniexec/paths.hpp"
 #include "omniexec/dds_pairing.hpp"
 #include "omniexec/plugin.hpp"
 #include "omniexec_signals.h"
@@ -441,11 +442,9 @@ class DdsJoystick final : public Task {
         throw ConfigError("config = '" + file + "': no such file (" + p.lexically_normal().string() + ")");
       wanted = "file://" + fs::absolute(p, ec).lexically_normal().string();
     }
-    std::string fallback;
-    std::error_code ec;
-    for (const char* def : {OMNIEXEC_DDS_LOOPBACK_XML, OMNIEXEC_DDS_INSTALLED_XML}) {
-      if (fallback.empty() && fs::is_regular_file(def, ec)) fallback = std::string("file://") + def;
-    }
+    // The shipped loopback.xml, beside the libomniexec in use (build or install tree).
+    const std::string shipped = omniexec::default_dds_config();
+    const std::string fallback = shipped.empty() ? std::string() : "file://" + shipped;
     dds_domain::Selection sel = dds_domain::select(domain, wanted, fallback);
     if (!sel.conflict.empty()) {
       throw ConfigError("config = '" + file + "' cannot apply: DDS domain " + std::to_string(domain) +
@@ -454,8 +453,8 @@ class DdsJoystick final : public Task {
                         "another domain");
     }
     if (sel.uri.empty()) {
-      throw ConfigError("config: the loopback configuration loopback.xml is not installed (" +
-                        std::string(OMNIEXEC_DDS_INSTALLED_XML) + "); give config or CYCLONEDDS_URI");
+      throw ConfigError("config: the loopback configuration is not installed (no share/omniexec/dds/loopback.xml "
+                        "beside libomniexec); give config or CYCLONEDDS_URI");
     }
     uri_ = sel.uri;
     return sel;
