@@ -1,13 +1,15 @@
 # Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 # omniquad_model: the omnidirectional tilt-rotor quadrotor's shared model
-# (vehicle parameters, mass properties, allocation matrices, actuator wrench;
+# (vehicle parameters, mass properties, allocation matrices, the static
+# allocation (allocation.hpp), actuator wrench;
 # actuator models once actuators.cpp exists). A static library, position
 # independent, linked PRIVATE into the vehicle's plugins. Include its headers
 # as "omniquad/vehicle.hpp" (and "omniquad/actuators.hpp").
 # actuators.cpp joins when it exists (CONFIGURE_DEPENDS: checked again at
 # every build, so adding the file needs no manual re-configure).
 file(GLOB OMNIQUAD_ACTUATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/actuators.cpp)
-add_library(omniquad_model STATIC vehicle.cpp contact.cpp plant_interface.cpp ${OMNIQUAD_ACTUATOR_SOURCES})
+add_library(omniquad_model STATIC vehicle.cpp contact.cpp plant_interface.cpp allocation.cpp
+  ${OMNIQUAD_ACTUATOR_SOURCES})
 # Hidden symbols: each plugin keeps its own copy private (nothing of it is
 # exported from the plugin's shared library).
 set_target_properties(omniquad_model PROPERTIES POSITION_INDEPENDENT_CODE ON
@@ -22,4 +24,6 @@ if(OMNIEXEC_BUILD_TESTS)
     LABELS unit)
   omniexec_add_test(actuators_test SOURCES actuators_test.cpp LIBS omniquad_model LABELS unit)
   omniexec_add_test(contact_test SOURCES contact_test.cpp LIBS omniquad_model omniexec_internal LABELS unit)
+  # The allocation math itself (allocation.hpp), without a plugin.
+  omniexec_add_test(allocation_test SOURCES allocation_test.cpp LIBS omniquad_model LABELS unit)
 endif()
