@@ -134,7 +134,7 @@ class DdsJoystick final : public Task {
     spec.param_double("deadline", 0.1).unit("s").range(0.001, 10.0)
         .doc("requested DDS deadline of the sticks reader; a miss is a failsafe until the next sample "
              "(the writer must offer a deadline no longer than this)");
-    spec.param_string("liveliness", "automatic")
+    spec.param_string("liveliness", "automatic").one_of({"automatic", "manual_by_participant"})
         .doc("requested DDS liveliness kind: automatic or manual_by_participant");
     spec.param_double("lease", 0.2).unit("s").range(0.001, 3600.0)
         .doc("requested liveliness lease duration; a writer not asserted within it is lost: failsafe");
@@ -189,23 +189,18 @@ class DdsJoystick final : public Task {
   /// starts the I/O thread. Throws ConfigError with the offending values.
   void configure(const Params& params, const Ports& ports, const ConfigContext& ctx) override {
     shutdown();
+    // Each value meets its declaration (ranges, choices): nothing to check again.
     const std::int64_t domain = params.get_int("domain");
-    if (domain < 0 || domain > 230) throw ConfigError("domain = " + std::to_string(domain) + " is outside [0, 230]");
-    timeout_ns_ = std::llround(positive(params, "failsafe_timeout", "s") * 1e9);
-    const double deadline = positive(params, "deadline", "s");
-    const double lease = positive(params, "lease", "s");
-    const std::string& live = params.get_string("liveliness");
-    dds_liveliness_kind_t kind = DDS_LIVELINESS_AUTOMATIC;
-    if (live == "manual_by_participant") {
-      kind = DDS_LIVELINESS_MANUAL_BY_PARTICIPANT;
-    } else if (live != "automatic") {
-      throw ConfigError("liveliness = '" + live + "' must be automatic or manual_by_participant");
-    }
-    stick_limit_ = nonneg(params, "stick_limit", "rad");
-    body_limit_ = nonneg(params, "body_limit", "rad");
-    rate_limit_ = nonneg(params, "rate_limit", "rad/s");
-    max_age_ns_ = std::llround(nonneg(params, "max_age", "s") * 1e9);
-    const double fb_rate = positive(params, "feedback_rate", "Hz");
+    timeout_ns_ = std::llround(params.get_double("failsafe_timeout") * 1e9);
+    const double deadline = params.get_double("deadline");
+    const double lease = params.get_double("lease");
+    const dds_liveliness_kind_t kind =
+        params.get_choice("liveliness") == 0 ? DDS_LIVELINESS_AUTOMATIC : DDS_LIVELINESS_MANUAL_BY_PARTICIPANT;
+    stick_limit_ = params.get_double("stick_limit");
+    body_limit_ = params.get_double("body_limit");
+    rate_limit_ = params.get_double("rate_limit");
+    max_age_ns_ = std::llround(params.get_double("max_age") * 1e9);
+    const double fb_rate = params.get_double("feedback_rate");
     send_period_ns_ = std::llround(1e9 / fb_rate);
     vehicle_ = params.get_string("vehicle_id");
     if (!dds_pairing::valid_vehicle_id(vehicle_))
@@ -215,7 +210,7 @@ class DdsJoystick final : public Task {
     const std::string feedback_topic = params.get_string("feedback_topic").empty()
                                            ? dds_pairing::feedback_topic(vehicle_)
                                            : params.get_string("feedback_topic");
-    const double pairing_wait = nonneg(params, "pairing_wait", "s");
+    const double pairing_wait = params.get_double("pairing_wait");
     if (sticks_topic == feedback_topic)
       throw ConfigError("sticks_topic and feedback_topic are both '" + sticks_topic + "'");
 
@@ -412,19 +407,6 @@ class DdsJoystick final : public Task {
   static constexpr int kNotOwner = omniexec_dds_kFailsafeNotOwner;
 
   // --- configure() helpers (non-real-time) ---
-  static double positive(const Params& params, const char* name, const char* unit) {
-    const double v = params.get_double(name);
-    if (!(std::isfinite(v) && v > 0.0))
-      throw ConfigError(std::string(name) + " = " + format_double(v) + " " + unit + " must be finite and > 0");
-    return v;
-  }
-  static double nonneg(const Params& params, const char* name, const char* unit) {
-    const double v = params.get_double(name);
-    if (!(std::isfinite(v) && v >= 0.0))
-      throw ConfigError(std::string(name) + " = " + format_double(v) + " " + unit + " must be finite and >= 0");
-    return v;
-  }
-
   // config > the configuration the domain already runs with in this process
   // (the DDS bridge's, another dds_joystick's) > $CYCLONEDDS_URI > the shipped
   // loopback.xml, as the bridge does. Cyclone reads it once per domain and
