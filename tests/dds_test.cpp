@@ -563,7 +563,7 @@ TEST(DdsBridge, CheckRefusesWhatRunRefusesWithTheSameMessage) {
   };
   const std::vector<Case> cases = {
       {hover, {"dds.topics={x: {signal: nosuch}}"}, "dds.topics.x.signal: no signal named 'nosuch' in this run"},
-      {hover, {"dds.topics={state: {rate: 300}}"}, "dds.topics.state.rate: 300.000000 Hz does not divide"},
+      {hover, {"dds.topics={state: {rate: 300}}"}, "dds.topics.state.rate: 300 Hz does not divide"},
       {remote, {"dds.topics={lost: {signal: link_lost}}"}, "signal 'link_lost' is of type scalar, which has no DDS type"},
       {hover, {many}, "more than 64 DDS topics in one run"},
       {hover, {"dds.ros2=true", "dds.topics={state: {}, pose: {signal: reference}}"},

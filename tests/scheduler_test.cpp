@@ -3,6 +3,8 @@
 // wiring refusal, with the real loader and the test plugins.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "executive.hpp"
 #include "support.hpp"
 
@@ -131,6 +133,24 @@ TEST(Scheduler, RefusesRateThatDoesNotDivideBaseRate) {
   EXPECT_NE(err.find("badrate.yaml:"), std::string::npos) << err;
   EXPECT_NE(err.find("tasks.slow.rate"), std::string::npos) << err;
   EXPECT_NE(err.find("300 Hz does not divide the base rate 1000 Hz"), std::string::npos) << err;
+}
+
+// A rate whose divisor would not fit an int64 (base / 1e-300 = 1e303: the
+// conversion was undefined behaviour, found by fuzz_scenario) or is below
+// base / 2^53 is refused as any other rate that does not divide the base.
+TEST(Scheduler, RefusesRateTooSmallForADivisor) {
+  for (const char* rate : {"1e-300", "1e-13", "0", "-5"}) {
+    const std::string err = build_error(
+        "tinyrate", scenario_text(std::string("  slow:\n    plugin: source\n    rate: ") + rate +
+                                  "\n    remap: {out: rate_cmd}\n"));
+    EXPECT_NE(err.find("tasks.slow.rate"), std::string::npos) << rate << ": " << err;
+  }
+  EXPECT_EQ(rate_divisor(1000, 1e-300), 0);
+  EXPECT_EQ(rate_divisor(1000, 1000.0 / 9007199254740992.0), 9007199254740992);  // 2^53 periods
+  EXPECT_EQ(rate_divisor(1000, 1000.0 / 18014398509481984.0), 0);               // 2^54
+  EXPECT_EQ(rate_divisor(1000, std::nan("")), 0);
+  EXPECT_EQ(rate_divisor(1000, 2000), 0);
+  EXPECT_EQ(rate_divisor(1000, 250), 4);
 }
 
 TEST(Scheduler, RefusesCycleNamingTasksAndSignals) {

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "omniexec/dds_domain.hpp"
+#include "omniexec/format.hpp"
 #include "omniexec/paths.hpp"
 #include "omniexec/dds_pairing.hpp"
 #include "omniexec_signals.h"
@@ -423,12 +424,11 @@ DdsPlan plan_dds(const Executive& exec, const DdsConfig& config, const std::stri
     tp.key = tc.name;
     tp.signal = tc.signal;
     tp.rate_hz = tc.rate_hz > 0 ? tc.rate_hz : base;
-    const double d = base / tp.rate_hz;
-    if (tp.rate_hz > base || std::abs(d - std::round(d)) > 1e-9) {
+    tp.divisor = rate_divisor(base, tp.rate_hz);
+    if (tp.divisor == 0) {
       fail(tc.where, tc.key + ".rate",
-           std::to_string(tp.rate_hz) + " Hz does not divide the base rate " + std::to_string(base) + " Hz");
+           format_double(tp.rate_hz) + " Hz does not divide the base rate " + format_double(base) + " Hz");
     }
-    tp.divisor = static_cast<std::int64_t>(std::round(d));
     if (tc.signal == "timing") {
       tp.timing = true;
       tp.desc = &omniexec_dds_Timing_desc;

@@ -11,13 +11,11 @@ namespace omniexec {
 LogLayout::LogLayout(const Scenario& scenario, const SignalGraph& graph) {
   const RecordConfig& rec = scenario.record;
   const double rate = rec.rate_hz > 0 ? rec.rate_hz : scenario.rate_hz;
-  const double d = scenario.rate_hz / rate;
-  const double r = std::round(d);
-  if (r < 1 || std::abs(d - r) > 1e-9 * std::max(1.0, r)) {
+  divisor_ = rate_divisor(scenario.rate_hz, rate);
+  if (divisor_ == 0) {
     rec.rate_src.fail("record rate " + format_double(rate) + " Hz does not divide the base rate " +
                       format_double(scenario.rate_hz) + " Hz");
   }
-  divisor_ = static_cast<std::int64_t>(r);
   std::vector<Located<std::string>> names = rec.signals;
   if (names.empty()) {
     for (const auto& s : graph.slots()) {

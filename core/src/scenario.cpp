@@ -64,6 +64,19 @@ namespace {
 
 constexpr double kMaxTicks = 9007199254740992.0;  // 2^53
 
+}  // namespace
+
+std::int64_t rate_divisor(double base_hz, double rate_hz) {
+  const double d = base_hz / rate_hz;
+  // !(a && b) also catches NaN; the bound keeps the conversion defined.
+  if (!(d >= 1 - 1e-9 && d <= kMaxTicks)) return 0;
+  const double r = std::round(d);
+  if (r < 1 || std::abs(d - r) > 1e-9 * r) return 0;
+  return static_cast<std::int64_t>(r);
+}
+
+namespace {
+
 // A name of a task, a signal or a port: [A-Za-z_][A-Za-z0-9_]*, at most 64
 // characters. Names reach log headers, expressions, plot labels and DDS.
 bool identifier_ok(const std::string& n) {

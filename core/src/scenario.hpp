@@ -234,6 +234,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 /// with '.' or '-' (so no "..", no hidden file, no option).
 bool file_name_ok(const std::string& name);
 
+/// How many base periods one period of `rate_hz` is: base_hz / rate_hz when
+/// that is a whole number from 1 to 2^53 (to 1e-9 relative), otherwise 0 (the
+/// rate does not divide the base rate: faster than it, not a divisor, below
+/// base / 2^53 or not finite). The one test of a task's, the log's and a DDS
+/// topic's rate.
+std::int64_t rate_divisor(double base_hz, double rate_hz);
+
 /// Unit quaternion (w, x, y, z) from ZYX roll, pitch, yaw.
 void quaternion_from_rpy(double roll, double pitch, double yaw, double q[4]);
 

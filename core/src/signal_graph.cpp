@@ -94,13 +94,6 @@ std::string Instance::describe() const {
 
 namespace {
 
-std::int64_t divisor_of(double base, double rate) {
-  const double d = base / rate;
-  const double r = std::round(d);
-  if (r < 1 || std::abs(d - r) > 1e-9 * std::max(1.0, r)) return 0;
-  return static_cast<std::int64_t>(r);
-}
-
 bool is_delayed(const PluginConfig& config, const std::string& port) {
   return std::any_of(config.delayed.begin(), config.delayed.end(),
                      [&](const Located<std::string>& d) { return d.value == port; });
@@ -167,7 +160,7 @@ void SignalGraph::load(Instance& inst, PluginLoader& loader, bool is_plant) {
     c.plugin_src.fail("plugin '" + c.plugin + "' is a plant plugin; tasks need task plugins");
   }
   inst.params = validate(*inst.lib, c);
-  inst.divisor = divisor_of(scenario_.rate_hz, c.rate_hz);
+  inst.divisor = rate_divisor(scenario_.rate_hz, c.rate_hz);
   if (inst.divisor == 0) {
     c.rate_src.fail("task '" + c.instance + "' rate " + format_double(c.rate_hz) + " Hz does not divide the base rate " +
               format_double(scenario_.rate_hz) + " Hz (use base/n, e.g. " + format_double(scenario_.rate_hz / 2) +

@@ -196,7 +196,6 @@ void dds_sample(Out& out) {
   // defaults: 1000 counts at 2 pi / 4096 of pi; pi / 2 of pi; 100 of 1e4),
   // max_age (word % 4 == 0: off), CLOCK_REALTIME.
   auto frac = [](double f) { return static_cast<std::uint64_t>(f * 0x1.0p53) << 11; };
-  const double pi = 3.14159265358979323846;
   std::string h;
   auto put = [&h](const void* p, std::size_t n) { h.append(static_cast<const char*>(p), n); };
   for (std::uint64_t w : {frac(1000.0 * 2.0 / 4096.0), frac(0.5), frac(100.0 / 1e4), std::uint64_t{0},

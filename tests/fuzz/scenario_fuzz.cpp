@@ -38,6 +38,7 @@
 
 #include "dds_bridge.hpp"
 #include "omniexec/dds_domain.hpp"
+#include "omniexec/paths.hpp"
 #endif
 
 namespace {
@@ -77,7 +78,7 @@ const Setup& setup() {
     // dds_check() then creates no participant for it (it does for another
     // domain, and refuses another configuration on this one).
     unsetenv("CYCLONEDDS_URI");
-    const auto sel = omniexec::dds_domain::select(0, "", "file://" + omniexec::dds_default_config_path());
+    const auto sel = omniexec::dds_domain::select(0, "", "file://" + omniexec::default_dds_config());
     if (dds_create_participant(0, nullptr, nullptr) < 0) omniexec::fuzz::fail(kHarness, "no DDS participant");
     omniexec::dds_domain::record(0, sel);
 #endif

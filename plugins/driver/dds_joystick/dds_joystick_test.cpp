@@ -223,7 +223,7 @@ TEST(DdsJoystick, RefusesBadParameters) {
       EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
     }
   };
-  refused(params(kDomain, "liveliness: bogus"), "liveliness = 'bogus' must be automatic or manual_by_participant");
+  refused(params(kDomain, "liveliness: bogus"), "'bogus' is not one of automatic, manual_by_participant (parameter 'liveliness' of plugin dds_joystick)");
   refused(params(kDomain, "config: no_such.xml"), "config = 'no_such.xml': no such file");
   refused(params(kDomain, "feedback_topic: omniexec/joystick/sticks"),
           "sticks_topic and feedback_topic are both 'omniexec/joystick/sticks'");
@@ -329,8 +329,14 @@ TEST(DdsJoystick, RepeatedOrOldSequenceNumbersAreRejected) {
   js.close_writer();
   js.open_writer(5.0, 5.0);
   ASSERT_TRUE(step_until(h, [&] { return js.matched(); }));
-  js.write(a, 1);
-  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_ok") == 3.0; }));
+  // It writes on at its rate, as a joystick does: samples that arrive before
+  // the reader has learnt that the old writer is gone are another writer's
+  // (samples_unpaired), the first after that is taken although its seq is low.
+  std::uint64_t seq = 1;
+  js.write(a, seq);
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_ok") == 3.0; }, [&] {
+    if (out(h, "samples_ok") < 3.0) js.write(a, ++seq);
+  }));
   EXPECT_EQ(out(h, "samples_out_of_order"), 2.0);
 }
 

@@ -41,7 +41,6 @@
 namespace omniexec::plugins {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 
 using haptic::Mat3;
