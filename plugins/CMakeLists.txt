@@ -1,21 +1,23 @@
 # Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
-# One folder per plugin; each builds omniexec_plugin_<name> and its test.
-add_subdirectory(common/omniquad)
-add_subdirectory(plant/msd)
-add_subdirectory(plant/cvode)
-add_subdirectory(plant/simbody)
-add_subdirectory(controller/pid)
-add_subdirectory(controller/impedance)
-add_subdirectory(controller/pd_geometric)
-add_subdirectory(estimator/momentum)
-add_subdirectory(allocator/omni_static)
-add_subdirectory(monitor/servo_lag)
-add_subdirectory(common/haptic)
-add_subdirectory(operator/finger)
-add_subdirectory(haptic/rc_admittance)
-add_subdirectory(common/realtime)
-add_subdirectory(driver/serial_joystick)
-# The remote joystick over Cyclone DDS (built when Cyclone DDS is: core/dds).
-if(TARGET omniexec_dds_types)
-  add_subdirectory(driver/dds_joystick)
-endif()
+# Every folder plugins/<category>/<name> with a CMakeLists.txt: the shared
+# libraries of common/ first, then each plugin (omniexec_plugin_<name> and
+# its test). A deleted plugin folder is simply not there: everything else
+# still builds and tests, as the tests that run a plugin are added only where
+# it is built (tests/CMakeLists.txt, omniexec_plugin_test; checked by
+# plugin_removal_test). A new folder is picked up at the next configure.
+file(GLOB folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*/*/CMakeLists.txt)
+list(SORT folders)
+set(common)
+set(plugins)
+foreach(list_file ${folders})
+  get_filename_component(folder ${list_file} DIRECTORY)
+  if(folder MATCHES "^common/")
+    list(APPEND common ${folder})
+  else()
+    list(APPEND plugins ${folder})
+  endif()
+endforeach()
+foreach(folder ${common} ${plugins})
+  add_subdirectory(${folder})
+endforeach()

@@ -32,7 +32,9 @@
 #include <string>
 #include <vector>
 
+#if defined(OMNIEXEC_FUZZ_SERIAL)  // the serial_joystick plugin is built
 #include "frame_parser.hpp"
+#endif
 #include "omniexec_signals.h"
 
 namespace fs = std::filesystem;
@@ -176,7 +178,8 @@ void vehicle(const fs::path& src, Out& out) {
   for (const auto& p : files(src / "scenarios/vehicles", ".yaml")) out.add(p.filename().string(), read(p));
 }
 
-void serial_frame(Out& out) {
+void serial_frame([[maybe_unused]] Out& out) {
+#if defined(OMNIEXEC_FUZZ_SERIAL)
   namespace sj = omniexec::serial_joystick;
   // First byte: how many bytes each read takes (1 + b % 64).
   const std::string centre = "ia1000b1000c1000d1000p1000r1000o\r\n";
@@ -189,6 +192,7 @@ void serial_frame(Out& out) {
     const std::size_t n = sj::format_feedback_frame(counts, buf);
     out.add("feedback_" + std::to_string(counts[1]), std::string(1, '\x3f') + std::string(buf, n));
   }
+#endif
 }
 
 void dds_sample(Out& out) {

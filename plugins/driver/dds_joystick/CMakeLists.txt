@@ -3,7 +3,11 @@
 # (omniexec-joystick) over Cyclone DDS. Links what an out-of-tree DDS plugin
 # links, the SDK's omniexec::dds_types (their descriptors private to this
 # module) and the Cyclone C API; no internal header of core. It finds the
-# shipped loopback.xml at run time (omniexec/paths.hpp).
+# shipped loopback.xml at run time (omniexec/paths.hpp). Built when Cyclone
+# DDS is (core/dds).
+if(NOT TARGET omniexec::dds_types)
+  return()
+endif()
 omniexec_add_plugin(dds_joystick SOURCES dds_joystick.cpp
   LIBS omniexec::dds_types CycloneDDS::ddsc realtime_buffers Threads::Threads)
 if(OMNIEXEC_BUILD_TESTS)
