@@ -660,8 +660,18 @@ TEST(RemoteJoystick, TwoExecutivesOnOneVehicleIdTheFirstFliesTheSecondHoldsThenT
   EXPECT_NE(ej.find("(flies it: it started first), pid " + pb + " on host "), std::string::npos) << ej;
   EXPECT_NE(ej.find("the executive that flew it (pid " + pa + " on host "), std::string::npos) << ej;
   EXPECT_NE(ej.find("is gone; now flying pid " + pb + " on host "), std::string::npos) << ej;
-  // The holding executive wrote no torque: nothing from it was refused.
-  EXPECT_NE(js.output().find(" 0 from an executive that does not fly it"), std::string::npos) << js.output();
+  // The holding executive wrote no torque while it held: nothing from it was
+  // refused then. At the handover the second executive learns that the first
+  // is gone (and starts writing) a moment before the joystick does, so its
+  // first sample or two may be refused: no more than that.
+  {
+    const std::string o = js.output();
+    const std::size_t at = o.find(" from an executive that does not fly it");
+    ASSERT_NE(at, std::string::npos) << o;
+    const std::size_t start = o.rfind(' ', at - 1) + 1;
+    const int refused = std::stoi(o.substr(start, at - start));
+    EXPECT_LE(refused, 3) << o;
+  }
   EXPECT_NE(js.output().find("at most 2 executives on it at once"), std::string::npos) << js.output();
   // The summaries count it.
   const std::string sa = test::read_file(std::filesystem::path(out_a) / "summary.json");

@@ -592,7 +592,10 @@ class DdsJoystick final : public Task {
     dds_subscription_matched_status_t sm{};
     if (dds_get_subscription_matched_status(reader_, &sm) == DDS_RETCODE_OK) {
       writers_.store(sm.current_count, std::memory_order_relaxed);
-      if (sm.current_count_change < 0 && last_writer_ != 0) {
+      // Any change of the matched writers (a writer gone and another come
+      // between two polls leaves current_count_change at 0, but counts in
+      // total_count_change): is the paired joystick's writer still there?
+      if ((sm.current_count_change != 0 || sm.total_count_change != 0) && last_writer_ != 0) {
         // The paired joystick's writer is gone (a joystick process that exits): another may pair.
         dds_instance_handle_t hs[16];
         const dds_return_t n = dds_get_matched_publications(reader_, hs, 16);
