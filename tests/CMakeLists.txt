@@ -47,6 +47,8 @@ set(OMNIEXEC_STACK cvode momentum impedance omni_static)
 omniexec_core_test(scheduler_test SOURCES scheduler_test.cpp LABELS unit)
 omniexec_core_test(loader_test SOURCES loader_test.cpp LABELS unit)
 omniexec_core_test(scenario_test SOURCES scenario_test.cpp LABELS unit)
+# stop_if: the run ends at the tick a condition holds (core and CLI).
+omniexec_core_test(stop_test SOURCES stop_test.cpp LABELS "unit;cli")
 omniexec_core_test(alloc_test SOURCES alloc_test.cpp LABELS "unit;realtime")
 target_link_libraries(alloc_test PRIVATE omniexec_alloc_counter)
 omniexec_core_test(cli_test SOURCES cli_test.cpp LABELS "unit;cli")

@@ -127,6 +127,52 @@ TEST_F(ExprTest, ScalarOperators) {
   EXPECT_NEAR(eval("t / s"), 2.5 / -2.0, kTol);
 }
 
+// Comparisons and logic (stop_if conditions): 1 or 0; precedence below
+// arithmetic, && above ||; a NaN never makes a condition true.
+TEST_F(ExprTest, ComparisonsAndLogic) {
+  EXPECT_EQ(eval("t > 2"), 1.0);
+  EXPECT_EQ(eval("t < 2"), 0.0);
+  EXPECT_EQ(eval("t >= 2.5"), 1.0);
+  EXPECT_EQ(eval("t <= 2.5"), 1.0);
+  EXPECT_EQ(eval("t > 2.5"), 0.0);
+  EXPECT_EQ(eval("1 + 2 * t > 5.5"), 1.0);   // 6 > 5.5: arithmetic first
+  EXPECT_EQ(eval("-s > 1"), 1.0);
+  EXPECT_EQ(eval("norm(a) > 3 && s < 0"), 1.0);
+  EXPECT_EQ(eval("t > 3 && s < 0"), 0.0);
+  EXPECT_EQ(eval("t > 3 || s < 0"), 1.0);
+  EXPECT_EQ(eval("t > 3 || s > 0"), 0.0);
+  EXPECT_EQ(eval("t > 3 && s < 0 || 1 > 0"), 1.0);  // (t > 3 && s < 0) || 1 > 0
+  EXPECT_EQ(eval("1 > 0 || t > 3 && s > 0"), 1.0);  // 1 > 0 || (t > 3 && s > 0)
+  EXPECT_EQ(eval("(t > 2) + (t > 1)"), 2.0);         // a comparison is a number
+  EXPECT_EQ(eval("2 && 0.5"), 1.0);                  // nonzero is true
+  EXPECT_EQ(eval("0 || 0"), 0.0);
+  EXPECT_EQ(eval("(t > 2)[0]"), 1.0);
+  bind("nan", {std::numeric_limits<double>::quiet_NaN()});
+  EXPECT_EQ(eval("nan > 0"), 0.0);
+  EXPECT_EQ(eval("nan <= 0"), 0.0);
+  EXPECT_TRUE(std::isnan(eval("nan || 1")));
+  EXPECT_TRUE(std::isnan(eval("1 && nan")));
+  expect_error("a > 1", "'>' needs scalar operands, got sizes 3 and 1 (index a vector, or use norm() or dot())", 3);
+  expect_error("1 && a", "'&&' needs scalar operands, got sizes 1 and 3 (index a vector, or use norm() or dot())", 3);
+  expect_error("0 < t < 3", "comparisons do not chain: write (a < b) && (b < c)", 7);
+  expect_error("t & s", "unexpected character '&' (logic is && and ||)", 3);
+  expect_error("t | s", "unexpected character '|' (logic is && and ||)", 3);
+  expect_error("t >", "expected a number, a name or '(', found the end of the expression", 4);
+  EXPECT_EQ(eval("max(t > 3, s < 0)"), 1.0);  // conditions as arguments
+  // The comparisons outside parentheses and calls, with their left sides.
+  auto comparisons = [&](std::string_view text) {
+    std::string out;
+    const Expression e = compile(text);
+    for (const auto& c : e.comparisons()) out += "[" + c.text + "|" + c.subject + "]";
+    return out;
+  };
+  EXPECT_EQ(comparisons("abs(s) * 2  >= 1 "), "[abs(s) * 2  >= 1|abs(s) * 2]");
+  EXPECT_EQ(comparisons("t > 3 || s < 0"), "[t > 3|t][s < 0|s]");
+  EXPECT_EQ(comparisons("(t > 3) || norm(a) < 0 && t<=1"), "[norm(a) < 0|norm(a)][t<=1|t]");
+  EXPECT_EQ(comparisons("max(t > 3, 1)"), "");
+  EXPECT_EQ(comparisons("t + 1"), "");
+}
+
 TEST_F(ExprTest, NamesAndIndex) {
   values_["long"][11] = 7.0;
   EXPECT_EQ(eval("t"), 2.5);

@@ -46,11 +46,12 @@ struct Executive::Impl {
   int stop_signal = 0;
   std::string error;
   /// Why the run failed on the tick (finish() turns it into `error`).
-  enum class Failure { kNone, kPlant, kNonFiniteTask, kNonFinitePlant, kLog } failure = Failure::kNone;
+  enum class Failure { kNone, kPlant, kNonFiniteTask, kNonFinitePlant, kLog, kStop } failure = Failure::kNone;
   std::int64_t fault_tick = 0;     // tick of the failure
   std::int64_t fault_index = -1;   // bus index of the first non-finite value
   double fault_value = 0;
   const Instance* fault_source = nullptr;
+  int stop_index = -1;  // kStop: the stop condition that held
   std::int64_t wall_start_ns = 0, wall_end_ns = 0;
   TickObserver* observer = nullptr;  // not owned
   std::int64_t last_tick_ns = 0;     // compute time of the previous tick
@@ -82,6 +83,13 @@ std::string Executive::Impl::failure_text() const {
       return "plant failed " + at + ": " + graph->plant().plant->failure_reason();
     case Failure::kLog:
       return "the log could not be written, run stopped " + at + ": " + recorder->error();
+    case Failure::kStop: {
+      const StopCondition& c = scenario.stop_if[static_cast<std::size_t>(stop_index)];
+      std::string text = "stop condition '" + c.name + "' (" + c.when + ") held " + at;
+      const std::string values = measurements->stop_values(stop_index);
+      if (!values.empty()) text += ": " + values;
+      return text + " (" + c.src.where + ")";
+    }
     case Failure::kNonFiniteTask:
     case Failure::kNonFinitePlant:
       return "non-finite output " + at + ": " + fault_source->describe() + " wrote " +
@@ -258,8 +266,18 @@ bool Executive::tick() noexcept {
   // Delayed inputs: the next tick reads the values as they are now.
   g.copy_delayed();
 
-  // 3. derived values, expectations, metrics, log
+  // 3. derived values, expectations, metrics, stop conditions, log. A stop
+  // condition that holds ends the run at this tick, as a failure does: the
+  // log row is written, the plant does not advance.
   m.measurements->sample(k);
+  if (m.failure == Impl::Failure::kNone) {
+    if (const int stop = m.measurements->stop_condition(k); stop >= 0) {
+      m.failure = Impl::Failure::kStop;
+      m.fault_tick = k;
+      m.stop_index = stop;
+      m.measurements->capture_stop(stop);
+    }
+  }
   if (m.recorder && k % m.log->divisor() == 0) {
     if (double* row = m.recorder->begin_row()) {
       m.log->write_row(row, m.t, g.bus(), m.measurements->derived_values());
@@ -399,6 +417,12 @@ RunSummary Executive::finish() {
   r.tick_heap_allocations = m.tick_heap_allocations;
   r.tick_scratch_allocations = m.tick_scratch_allocations;
   r.param_events_refused = m.timeline->param_refused();
+  if (m.failure == Impl::Failure::kStop) {
+    const StopCondition& c = m.scenario.stop_if[static_cast<std::size_t>(m.stop_index)];
+    const auto [subject, value] = m.measurements->stop_subject(m.stop_index);
+    r.stopped_by = StopReport{c.name, c.when, subject, value, static_cast<double>(m.fault_tick) / m.scenario.rate_hz,
+                              m.fault_tick, c.src.where};
+  }
   const bool complete = !m.failed && !m.interrupted && m.error.empty();
   r.expectations = m.measurements->expectations(complete, m.tick, g, m.timing);
   r.metrics = m.measurements->metrics(complete, m.tick, g, m.timing);

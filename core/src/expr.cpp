@@ -61,7 +61,13 @@ enum class Tok {
   kRParen,
   kLBracket,
   kRBracket,
-  kComma
+  kComma,
+  kLess,
+  kLessEqual,
+  kGreater,
+  kGreaterEqual,
+  kAnd,
+  kOr
 };
 
 struct Token {
@@ -107,6 +113,25 @@ class Lexer {
         ++pos_;
       }
       return {Tok::kName, s_.substr(start, pos_ - start), col};
+    }
+    // Two-character operators first: <= >= && ||; then < > alone.
+    if (pos_ + 1 < s_.size()) {
+      const std::string_view two = s_.substr(start, 2);
+      static constexpr std::pair<std::string_view, Tok> kPairs[] = {
+          {"<=", Tok::kLessEqual}, {">=", Tok::kGreaterEqual}, {"&&", Tok::kAnd}, {"||", Tok::kOr}};
+      for (const auto& [text, kind] : kPairs) {
+        if (two == text) {
+          pos_ += 2;
+          return {kind, two, col};
+        }
+      }
+    }
+    if (c == '<' || c == '>') {
+      ++pos_;
+      return {c == '<' ? Tok::kLess : Tok::kGreater, s_.substr(start, 1), col};
+    }
+    if (c == '&' || c == '|') {
+      throw ExprError("unexpected character " + quote(s_.substr(start, 1)) + " (logic is && and ||)", col);
     }
     static constexpr std::string_view kSingles = "+-*/()[],";
     static constexpr Tok kSingleKinds[] = {Tok::kPlus,     Tok::kMinus,    Tok::kStar,
@@ -167,7 +192,7 @@ class Parser {
 
   std::vector<ExprInstr> parse() {
     if (tok_.kind == Tok::kEnd) throw ExprError("empty expression", 1);
-    const int size = expr();
+    const int size = cond();
     if (tok_.kind == Tok::kRParen) {
       throw ExprError("unbalanced parenthesis: ')' without a matching '('", tok_.column);
     }
@@ -201,6 +226,69 @@ class Parser {
   }
 
   static std::string sizes(int a, int b) { return std::to_string(a) + " and " + std::to_string(b); }
+
+  // a || b, a && b: scalars, 1 or 0.
+  int cond() {
+    int a = conjunction();
+    while (tok_.kind == Tok::kOr) {
+      const Token op = tok_;
+      advance();
+      const int b = conjunction();
+      scalar_operands(op, a, b);
+      emit(ExprOp::kOr, 1, 1);
+    }
+    return a;
+  }
+
+  int conjunction() {
+    int a = comparison();
+    while (tok_.kind == Tok::kAnd) {
+      const Token op = tok_;
+      advance();
+      const int b = comparison();
+      scalar_operands(op, a, b);
+      emit(ExprOp::kAnd, 1, 1);
+    }
+    return a;
+  }
+
+  // One comparison at most: a < b < c is refused (the ambiguity of C).
+  int comparison() {
+    const std::size_t begin = static_cast<std::size_t>(tok_.column - 1);
+    const int a = expr();
+    ExprOp cmp;
+    switch (tok_.kind) {
+      case Tok::kLess: cmp = ExprOp::kLess; break;
+      case Tok::kLessEqual: cmp = ExprOp::kLessEqual; break;
+      case Tok::kGreater: cmp = ExprOp::kGreater; break;
+      case Tok::kGreaterEqual: cmp = ExprOp::kGreaterEqual; break;
+      default: return a;
+    }
+    const Token op = tok_;
+    const std::size_t op_at = static_cast<std::size_t>(op.column - 1);
+    advance();
+    const int b = expr();
+    if (parens_ == 0) comparisons_.push_back({begin, op_at, static_cast<std::size_t>(tok_.column - 1)});
+    scalar_operands(op, a, b);
+    emit(cmp, 1, 1);
+    switch (tok_.kind) {
+      case Tok::kLess:
+      case Tok::kLessEqual:
+      case Tok::kGreater:
+      case Tok::kGreaterEqual:
+        throw ExprError("comparisons do not chain: write (a < b) && (b < c)", tok_.column);
+      default:
+        return 1;
+    }
+  }
+
+  static void scalar_operands(const Token& op, int a, int b) {
+    if (a != 1 || b != 1) {
+      throw ExprError(quote(op.text) + " needs scalar operands, got sizes " + sizes(a, b) +
+                          " (index a vector, or use norm() or dot())",
+                      op.column);
+    }
+  }
 
   int expr() {
     int a = term();
@@ -265,7 +353,9 @@ class Parser {
         return 1;
       case Tok::kLParen: {
         advance();
-        const int size = expr();
+        ++parens_;
+        const int size = cond();
+        --parens_;
         expect_close(Tok::kRParen, t);
         return postfix_index(size, t);
       }
@@ -358,13 +448,15 @@ class Parser {
     const Token open = tok_;
     advance();
     std::vector<int> args;
+    ++parens_;
     if (tok_.kind != Tok::kRParen) {
-      args.push_back(expr());
+      args.push_back(cond());
       while (tok_.kind == Tok::kComma) {
         advance();
-        args.push_back(expr());
+        args.push_back(cond());
       }
     }
+    --parens_;
     expect_close(Tok::kRParen, open);
     if (static_cast<int>(args.size()) != f.arity) {
       throw ExprError(fname + " takes " + std::to_string(f.arity) +
@@ -425,6 +517,13 @@ class Parser {
   std::vector<ExprInstr> program_;
   int depth_ = 0;
   int nesting_ = 0;
+  int parens_ = 0;  // open parentheses around the token
+ public:
+  /// Expression::comparisons(): where each starts, its operator, its end.
+  struct Span {
+    std::size_t begin, op, end;
+  };
+  std::vector<Span> comparisons_;
 };
 
 // ZYX Tait-Bryan angles of q = (w, x, y, z). The forms below equal the usual
@@ -538,6 +637,24 @@ void apply(const ExprInstr& in, double* a, const double* b) noexcept {
     case ExprOp::kIndex:
       a[0] = a[static_cast<int>(in.value)];
       break;
+    case ExprOp::kLess:
+      a[0] = a[0] < b[0] ? 1.0 : 0.0;
+      break;
+    case ExprOp::kLessEqual:
+      a[0] = a[0] <= b[0] ? 1.0 : 0.0;
+      break;
+    case ExprOp::kGreater:
+      a[0] = a[0] > b[0] ? 1.0 : 0.0;
+      break;
+    case ExprOp::kGreaterEqual:
+      a[0] = a[0] >= b[0] ? 1.0 : 0.0;
+      break;
+    case ExprOp::kAnd:
+      a[0] = std::isnan(a[0]) || std::isnan(b[0]) ? a[0] + b[0] : (a[0] != 0.0 && b[0] != 0.0 ? 1.0 : 0.0);
+      break;
+    case ExprOp::kOr:
+      a[0] = std::isnan(a[0]) || std::isnan(b[0]) ? a[0] + b[0] : (a[0] != 0.0 || b[0] != 0.0 ? 1.0 : 0.0);
+      break;
     case ExprOp::kConst:
     case ExprOp::kLoad:
       break;  // handled by evaluate()
@@ -548,8 +665,15 @@ void apply(const ExprInstr& in, double* a, const double* b) noexcept {
 
 Expression Expression::compile(std::string_view text, const ExprResolver& resolve) {
   Expression e;
-  e.program_ = Parser(text, resolve).parse();
+  Parser parser(text, resolve);
+  e.program_ = parser.parse();
   e.text_ = std::string(text);
+  auto trimmed = [&](std::size_t from, std::size_t to) {
+    std::string_view v = text.substr(from, to - from);
+    while (!v.empty() && is_space(v.back())) v.remove_suffix(1);
+    return std::string(v);
+  };
+  for (const auto& c : parser.comparisons_) e.comparisons_.push_back({trimmed(c.begin, c.end), trimmed(c.begin, c.op)});
   return e;
 }
 

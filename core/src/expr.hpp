@@ -1,17 +1,24 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 //
-// The scenario expression language, used by expectations and metrics.
+// The scenario expression language, used by expectations, metrics, derived
+// values and stop conditions.
 //
+//   cond    := and ('||' and)*
+//   and     := compare ('&&' compare)*
+//   compare := expr [('<' | '<=' | '>' | '>=') expr]
 //   expr    := term (('+' | '-') term)*
 //   term    := unary (('*' | '/') unary)*
 //   unary   := '-' unary | primary
-//   primary := number | name ['[' index ']'] | function '(' args ')' | '(' expr ')'
+//   primary := number | name ['[' index ']'] | function '(' args ')' | '(' cond ')'
 //   name    := ident ('.' ident)*        e.g. t, state.p_WB, plant_truth.f.x
 //   number  := 1 | 1.5 | .5 | 1e-3      index := a non-negative integer literal
 //
 // Values are scalars or vectors of up to kMaxSize doubles. + and - work
 // elementwise on equal sizes; * takes a scalar on either side, / a scalar
-// divisor. Functions (reserved words, never looked up as names):
+// divisor. A comparison takes scalars and is 1 when it holds, else 0 (a NaN
+// operand: 0); && and || take scalars (nonzero is true; a NaN operand makes
+// the result NaN, which is not true) and give 1 or 0. Both sides are always
+// evaluated. Functions (reserved words, never looked up as names):
 //   abs(x) sqrt(x) wrap(x)   elementwise; wrap maps an angle to [-pi, pi]
 //   min(a, b) max(a, b)      elementwise on equal sizes; NaN propagates
 //   norm(v) dot(a, b)        Euclidean norm, dot product (scalar results)
@@ -84,6 +91,12 @@ enum class ExprOp : std::uint8_t {
   kBody,   ///< body(q, v) = R(q)^T v
   kWorld,  ///< world(q, v) = R(q) v
   kIndex,  ///< (vector)[i], i in value
+  kLess,
+  kLessEqual,
+  kGreater,
+  kGreaterEqual,
+  kAnd,
+  kOr,
 };
 /// One RPN instruction. Operand sizes are fixed at compile time.
 struct ExprInstr {
@@ -115,9 +128,19 @@ class Expression {
   double evaluate() const noexcept;
 
   const std::string& text() const { return text_; }
+  /// A comparison outside parentheses and function calls, as written, and
+  /// its left operand, its subject ("abs(roll(state.q_WB)) > 1.2" and
+  /// "abs(roll(state.q_WB))"). What a stop condition reports the values of.
+  struct Comparison {
+    std::string text;
+    std::string subject;
+  };
+  /// Those comparisons, left to right (none for a plain value).
+  const std::vector<Comparison>& comparisons() const { return comparisons_; }
 
  private:
   std::string text_;
+  std::vector<Comparison> comparisons_;
   std::vector<detail::ExprInstr> program_;
   mutable std::array<std::array<double, kMaxSize>, kMaxDepth> stack_{};
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "omniexec/format.hpp"
 #include "timeline.hpp"  // tick_at
 
 namespace omniexec {
@@ -59,19 +60,77 @@ Measurements::Measurements(const Scenario& scenario, const SignalGraph& graph, c
     : scenario_(scenario), t_(t) {
   // Derived values read signals and t, never another derived value.
   derived_values_.assign(scenario.derived.size(), 0.0);
-  for (const auto& d : scenario.derived) {
-    try {
-      derived_.push_back(Expression::compile(d.expr, [&](std::string_view n) -> std::optional<ExprBinding> {
-        if (n == "t") return ExprBinding{t_, 1};
-        if (n.starts_with("derived.")) return std::nullopt;
-        return graph.resolve(n);
-      }));
-    } catch (const ExprError& err) {
-      d.src.fail("in '" + d.expr + "' at column " + std::to_string(err.column()) + ": " + err.what());
-    }
-  }
+  for (const auto& d : scenario.derived) derived_.push_back(compile_expression(d.expr, d.src, graph, false));
   for (const auto& e : scenario.expectations) expectations_.push_back(compile(e, graph));
   for (const auto& e : scenario.metrics) metrics_.push_back(compile(e, graph));
+  for (const auto& c : scenario.stop_if) {
+    Stop stop;
+    stop.when = compile_expression(c.when, c.when_src, graph, true);
+    for (const auto& cmp : stop.when.comparisons()) {
+      stop.tests.push_back(compile_expression(cmp.text, c.when_src, graph, true));
+      stop.subjects.push_back(compile_expression(cmp.subject, c.when_src, graph, true));
+    }
+    stop.held.assign(stop.tests.size(), 0.0);
+    stop.values.assign(stop.tests.size(), 0.0);
+    stop.first_tick = tick_at(c.after, scenario.rate_hz);
+    stops_.push_back(std::move(stop));
+  }
+}
+
+Expression Measurements::compile_expression(const std::string& text, const Source& where, const SignalGraph& graph,
+                                            bool derived) const {
+  try {
+    return Expression::compile(text, [&](std::string_view n) -> std::optional<ExprBinding> {
+      if (n == "t") return ExprBinding{t_, 1};
+      if (n.starts_with("derived.")) {
+        if (!derived) return std::nullopt;  // derived values never read one another
+        for (std::size_t i = 0; i < derived_.size(); ++i) {
+          if (n.substr(8) == scenario_.derived[i].name) return ExprBinding{&derived_values_[i], 1};
+        }
+        return std::nullopt;
+      }
+      return graph.resolve(n);
+    });
+  } catch (const ExprError& err) {
+    where.fail("in '" + text + "' at column " + std::to_string(err.column()) + ": " + err.what() +
+               " (signals: " + graph.signal_list() + ", and t)");
+  }
+}
+
+int Measurements::stop_condition(std::int64_t k) noexcept {
+  for (std::size_t i = 0; i < stops_.size(); ++i) {
+    if (k < stops_[i].first_tick) continue;
+    const double v = stops_[i].when.evaluate();
+    if (v != 0.0 && !std::isnan(v)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void Measurements::capture_stop(int i) noexcept {
+  Stop& s = stops_[static_cast<std::size_t>(i)];
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    s.held[j] = s.tests[j].evaluate();
+    s.values[j] = s.subjects[j].evaluate();
+  }
+}
+
+std::string Measurements::stop_values(int i) const {
+  const Stop& s = stops_[static_cast<std::size_t>(i)];
+  std::string out;
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    if (s.held[j] != 1.0) continue;
+    if (!out.empty()) out += ", ";
+    out += s.when.comparisons()[j].subject + " = " + format_double(s.values[j]);
+  }
+  return out;
+}
+
+std::pair<std::string, double> Measurements::stop_subject(int i) const {
+  const Stop& s = stops_[static_cast<std::size_t>(i)];
+  for (std::size_t j = 0; j < s.tests.size(); ++j) {
+    if (s.held[j] == 1.0) return {s.when.comparisons()[j].subject, s.values[j]};
+  }
+  return {"", kNaN};
 }
 
 Measurements::Accumulator Measurements::compile(const ExpectationConfig& e, const SignalGraph& graph) {
@@ -93,21 +152,7 @@ Measurements::Accumulator Measurements::compile(const ExpectationConfig& e, cons
     acc.last_tick = 0;
     return acc;
   }
-  try {
-    acc.expr = Expression::compile(e.metric, [&](std::string_view n) -> std::optional<ExprBinding> {
-      if (n == "t") return ExprBinding{t_, 1};
-      if (n.starts_with("derived.")) {
-        for (std::size_t i = 0; i < derived_.size(); ++i) {
-          if (n.substr(8) == scenario_.derived[i].name) return ExprBinding{&derived_values_[i], 1};
-        }
-        return std::nullopt;
-      }
-      return graph.resolve(n);
-    });
-  } catch (const ExprError& err) {
-    e.metric_src.fail("in '" + e.metric + "' at column " + std::to_string(err.column()) + ": " + err.what() +
-                      " (signals: " + graph.signal_list() + ", and t)");
-  }
+  acc.expr = compile_expression(e.metric, e.metric_src, graph, true);
   acc.first_tick = tick_at(e.t0, scenario_.rate_hz);
   acc.last_tick = static_cast<std::int64_t>(std::floor(e.t1 * scenario_.rate_hz + 1e-6));
   acc.rate = scenario_.rate_hz;

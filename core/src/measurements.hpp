@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "expr.hpp"
@@ -33,6 +35,17 @@ class Measurements {
   /// Real-time: evaluate the derived values, then sample every expectation
   /// and metric whose window holds tick k.
   void sample(std::int64_t k) noexcept;
+  /// Real-time, after sample(k): the index of the first stop condition
+  /// (scenario.stop_if) that holds at tick k, or -1.
+  int stop_condition(std::int64_t k) noexcept;
+  /// Real-time, at the tick stop condition i held: keep which of its
+  /// comparisons (Expression::comparisons()) hold and their subjects' values.
+  void capture_stop(int i) noexcept;
+  /// Non-real-time, after capture_stop(i): "subject = value" of each
+  /// comparison of condition i that held, joined by ", " ("" without any).
+  std::string stop_values(int i) const;
+  /// The first of them (subject, value); {"", NaN} without one.
+  std::pair<std::string, double> stop_subject(int i) const;
   /// The derived values as sampled last (log columns "derived.<name>").
   const std::vector<double>& derived_values() const noexcept { return derived_values_; }
   std::size_t derived_count() const noexcept { return derived_.size(); }
@@ -59,7 +72,19 @@ class Measurements {
     void sample(std::int64_t k) noexcept;
     double result() const noexcept;
   };
+  struct Stop {
+    Expression when;
+    std::vector<Expression> tests;     // each comparison of `when`
+    std::vector<Expression> subjects;  // and its left side
+    std::vector<double> held;          // captured: 1 when the comparison held
+    std::vector<double> values;        // captured: its subject's value
+    std::int64_t first_tick = 0;
+  };
   Accumulator compile(const ExpectationConfig& e, const SignalGraph& graph);
+  /// `text` compiled against the signals, t and (with `derived`) the derived
+  /// values; a compile error fails at `where`.
+  Expression compile_expression(const std::string& text, const Source& where, const SignalGraph& graph,
+                                bool derived) const;
   std::vector<ExpectationResult> results(const std::vector<Accumulator>& accs, bool complete, std::int64_t ticks_run,
                                          const SignalGraph& graph, const TimingAccounts& timing) const;
 
@@ -69,6 +94,7 @@ class Measurements {
   std::vector<double> derived_values_;  // sized once: expressions bind to it
   std::vector<Accumulator> expectations_;
   std::vector<Accumulator> metrics_;
+  std::vector<Stop> stops_;
 };
 
 }  // namespace omniexec

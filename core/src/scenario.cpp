@@ -772,6 +772,42 @@ void read_derived(const ConfigNode& d, Scenario& s) {
   }
 }
 
+// stop_if: a list of conditions, each "expression" or {name, when, after}.
+void read_stop_if(const ConfigNode& list, Scenario& s) {
+  if (!list.present()) return;
+  if (!list.is_list()) list.fail("expected a list of conditions (\"expression\" or {name: ..., when: ..., after: s})");
+  for (std::size_t i = 0; i < list.items.size(); ++i) {
+    const ConfigNode& item = list.items[i];
+    StopCondition c;
+    c.src = item.src;
+    c.name = "stop_if_" + std::to_string(i);
+    if (item.is_map()) {
+      check_keys(item, {"name", "when", "after"});
+      if (!item["when"].present()) item.fail("missing 'when' (the condition, e.g. norm(state.p_WB) > 50)");
+      if (item["name"].present()) {
+        c.name = read_string(item["name"]);
+        if (!word_ok(c.name)) item["name"].fail("a stop condition's name is letters, digits and '_'");
+      }
+      c.when = read_text(item["when"]);
+      c.when_src = item["when"].src;
+      if (item["after"].present()) {
+        c.after = read_double(item["after"]);
+        if (!(c.after >= 0 && c.after <= s.duration)) {
+          item["after"].fail("after = " + format_double(c.after) + " s is outside the run [0, " +
+                             format_double(s.duration) + "] s");
+        }
+      }
+    } else {
+      c.when = read_text(item);
+      c.when_src = item.src;
+    }
+    for (const auto& other : s.stop_if) {
+      if (other.name == c.name) item.fail("a second stop condition named '" + c.name + "'");
+    }
+    s.stop_if.push_back(std::move(c));
+  }
+}
+
 std::string cell_name(const TableConfig& t, const std::string& row, const std::string& col) {
   std::string name = t.cell;
   for (auto [pat, val] : {std::pair<std::string, std::string>{"{row}", row}, {"{column}", col}}) {
@@ -864,7 +900,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   const ConfigNode r = load_config_with_overrides(path, "scenario", overrides);
   check_keys(r, {"name", "description", "duration", "seed", "rate", "clock", "require_realtime", "realtime",
                  "vehicle", "derived", "tables", "plots", "initial_state", "plant", "signals", "tasks",
-                 "timeline", "record", "expect", "metrics", "dds"});
+                 "timeline", "record", "expect", "metrics", "dds", "stop_if"});
   read_header(r, s);
   read_realtime(r["realtime"], s.realtime);
   read_vehicle(r["vehicle"], path, s);
@@ -884,6 +920,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   read_dds(r["dds"], path, s.dds);
   read_expectations(r, s);
   read_derived(r["derived"], s);
+  read_stop_if(r["stop_if"], s);
   read_tables(r["tables"], s);
   read_plots(r["plots"], s);
   return s;

@@ -115,6 +115,18 @@ struct DerivedConfig {
   Source src;
 };
 
+/// A stop condition (`stop_if:`): an expression over signals, t and derived
+/// values, evaluated every tick from `after` on; the first tick at which one
+/// is true (nonzero) ends the run there: it fails (exit 1), naming the
+/// condition, the value of its subject and the time.
+struct StopCondition {
+  std::string name;
+  std::string when;   ///< the condition, e.g. "abs(roll(state.q_WB)) > 1.2"
+  double after = 0;   ///< s: not evaluated before
+  Source src;         ///< the entry, e.g. "stop_if[0]"
+  Source when_src;    ///< its condition
+};
+
 /// A table of metric (or expectation) values written after the run as
 /// OUT/<name>.csv and OUT/<name>.md: cell (row, column) is the measured value
 /// of the metric named by `cell` with {row} and {column} replaced.
@@ -218,6 +230,7 @@ struct Scenario {
   RecordConfig record;
   DdsConfig dds;
   std::vector<DerivedConfig> derived;
+  std::vector<StopCondition> stop_if;
   std::vector<TableConfig> tables;
   std::vector<PlotConfig> plots;
   /// Things that are allowed but probably not meant (events after the end,

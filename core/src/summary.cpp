@@ -5,6 +5,13 @@
 
 namespace omniexec {
 
+const char* outcome_word(const RunSummary& r) noexcept {
+  if (r.ok) return "OK";
+  if (r.interrupted) return "INTERRUPTED";
+  if (r.stopped_by) return "STOPPED";
+  return r.error.empty() && r.output_errors.empty() ? "FAILED" : "ERROR";
+}
+
 std::string summary_json(const Scenario& s, const RunSummary& r) {
   JsonWriter j;
   j.begin_object();
@@ -55,6 +62,18 @@ std::string summary_json(const Scenario& s, const RunSummary& r) {
     j.end_array();
   }
   if (r.interrupted) j.value("signal", r.signal);
+  if (r.stopped_by) {  // only when a stop condition ended the run
+    const StopReport& st = *r.stopped_by;
+    j.begin_object("stopped_by");
+    j.value("name", st.name);
+    j.value("condition", st.condition);
+    j.value("subject", st.subject);
+    j.value("value", st.value);
+    j.value("t", st.t);
+    j.value("tick", st.tick);
+    j.value("where", st.where);
+    j.end_object();
+  }
   if (r.error.empty()) {
     j.null("error");
   } else {

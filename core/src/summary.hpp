@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ struct SwapReport {
   std::string refused;    ///< why not ("" when done or the run ended first)
 };
 
+/// The stop condition that ended a run (scenario stop_if).
+struct StopReport {
+  std::string name;
+  std::string condition;  ///< its expression
+  std::string subject;    ///< the left side of the first of its comparisons that held ("" without one)
+  double value = 0;       ///< the subject's value at the tick it held (NaN without one)
+  double t = 0;           ///< s
+  std::int64_t tick = 0;
+  std::string where;      ///< its place in the scenario, "file:line:col"
+};
+
 struct RunSummary {
   bool ok = false;
   bool interrupted = false;
@@ -62,6 +74,7 @@ struct RunSummary {
   std::uint64_t tick_heap_allocations = 0;
   std::uint64_t tick_scratch_allocations = 0;
   std::int64_t param_events_refused = 0;
+  std::optional<StopReport> stopped_by;  ///< set when a stop condition ended the run
   std::vector<SwapReport> swaps;  ///< timeline swap events, in scenario order  ///< timeline param events whose set_param() said no
   std::string log_path;
   std::vector<ExpectationResult> expectations;
@@ -70,6 +83,11 @@ struct RunSummary {
   /// clocks, "wakeup" (wake-up latency).
   std::vector<TimingReport> timing;
 };
+
+/// The outcome in one word, as the console and the report show it: OK,
+/// INTERRUPTED, STOPPED (a stop condition held), FAILED (expectations), or
+/// ERROR (the run or an output failed).
+const char* outcome_word(const RunSummary& summary) noexcept;
 
 /// summary.json text for a finished run (one key per line). In simulated
 /// time every wall-clock dependent value has a key ending in "_ns", or is

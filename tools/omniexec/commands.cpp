@@ -54,11 +54,7 @@ std::string pad(std::string s, std::size_t n) {
 }
 
 void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) {
-  std::printf("\n%s: %s\n", s.name.c_str(),
-              r.ok ? "OK"
-              : r.interrupted ? "INTERRUPTED"
-              : (r.error.empty() && r.output_errors.empty()) ? "FAILED"
-                                                             : "ERROR");
+  std::printf("\n%s: %s\n", s.name.c_str(), outcome_word(r));
   if (!r.error.empty()) std::printf("  error: %s\n", r.error.c_str());
   for (const auto& e : r.output_errors) std::printf("  not written: %s\n", e.c_str());
   std::printf("  simulated %.3f s in %.3f s wall (%.1fx real time), %lld ticks at %g Hz, seed %llu\n",

@@ -88,10 +88,7 @@ bool write_timing_plot(const RunSummary& r, const fs::path& out, std::string& er
 bool write_html_report(const Scenario& s, const RunSummary& r, const fs::path& out, bool with_plots,
                        std::string& error) {
   std::ostringstream o;
-  const char* status = r.ok ? "OK"
-                       : r.interrupted ? "INTERRUPTED"
-                       : (r.error.empty() && r.output_errors.empty()) ? "FAILED"
-                                                                      : "ERROR";
+  const char* status = outcome_word(r);
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>omniexec: "
     << html(s.name) << " " << status << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:2em;max-width:1100px}"
