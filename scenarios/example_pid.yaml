@@ -55,6 +55,10 @@ timeline:
 record:
   rate: 100                     # Hz
 
+stop_if:                    # the run ends there (exit 1) at the first tick one holds
+  - name: left_the_area
+    when: norm(state.p_WB) > 10             # m from the origin
+
 expect:
   - name: settled_after_step
     metric: norm(state.p_WB - reference.p_WB)

@@ -76,6 +76,14 @@ record:
             frames_malformed, frames_truncated, frames_out_of_range, feedback_sent,
             feedback_limited, io_errors, wrench_est]
 
+stop_if:                    # the run ends there (exit 1) at the first tick one holds
+  - name: flipped
+    when: abs(roll(state_true.q_WB)) > 1.2 || abs(pitch(state_true.q_WB)) > 1.2   # rad
+  - name: hit_the_ground
+    when: ground_clearance.value < 0        # a foot touched the ground (z = 0): a crash in this flight
+  - name: left_the_area
+    when: norm(state_true.p_WB) > 20        # m from the origin
+
 metrics:
   - {name: link_lost_fraction, metric: link_lost.value, stat: mean}
   - {name: link_lost_at_end, metric: link_lost.value, stat: final}

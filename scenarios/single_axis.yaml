@@ -87,6 +87,14 @@ derived:
 
 # Off-axis MAEs (row = affected axis, column = commanded axis): each below 0.26,
 # the largest off-axis value in the paper's Table I. Plus: the failsafe never engages.
+stop_if:                    # the run ends there (exit 1) at the first tick one holds
+  - name: flipped
+    when: abs(roll(state_true.q_WB)) > 1.2 || abs(pitch(state_true.q_WB)) > 1.2   # rad
+  - name: hit_the_ground
+    when: ground_clearance.value < 0        # a foot touched the ground (z = 0): a crash in this flight
+  - name: left_the_area
+    when: norm(state_true.p_WB) > 20        # m from the origin
+
 expect:
   - {name: no_failsafe, metric: failsafe.value, stat: max, below: 0.5}
   # commanded x_dot: right stick vertical (ry), window [0, 30] s

@@ -5,8 +5,10 @@
 // wall-clock lines must equal tests/golden/shipped.sha256. A deliberate
 // change of behaviour regenerates that file (`tools/golden --update`, which
 // prints the runs whose outputs changed) in the same commit, and says so.
+#include <algorithm>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "support.hpp"
 
@@ -41,6 +43,7 @@ const std::vector<GoldenRun>& golden_runs() {
       {"hover_tilted", "scenarios/hover_tilted.yaml", {}},
       {"wall_push", "scenarios/wall_push.yaml", {}},
       {"single_axis", "scenarios/single_axis.yaml", {}},
+      {"takeoff_land", "scenarios/takeoff_land.yaml", {}},
       {"hover_step_simbody", "scenarios/hover_step.yaml", {"--set", "plant.plugin=simbody", "--set", "duration=6"}},
       {"wall_push_simbody", "scenarios/wall_push.yaml", {"--set", "plant.plugin=simbody", "--set", "duration=8"}},
   };
@@ -58,6 +61,22 @@ std::map<std::string, std::string> read_golden() {
     out[name + " " + file] = hash;
   }
   return out;
+}
+
+// The shipped scenarios that need a device or another process (a serial
+// joystick, a DDS joystick) and so have no golden run.
+const std::set<std::string> kNotGolden = {"joystick_device", "remote_joystick"};
+
+TEST(Golden, EveryShippedScenarioHasAGoldenRun) {
+  for (const auto& e : fs::directory_iterator(test::source_path("scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    const std::string name = e.path().stem().string();
+    if (kNotGolden.count(name)) continue;
+    const bool listed = std::any_of(golden_runs().begin(), golden_runs().end(), [&](const GoldenRun& r) {
+      return r.scenario == "scenarios/" + name + ".yaml";
+    });
+    EXPECT_TRUE(listed) << "scenarios/" << name << ".yaml has no golden run (golden_runs() in tests/golden_test.cpp)";
+  }
 }
 
 TEST(Golden, ShippedScenariosGiveTheRecordedOutputsByteForByte) {

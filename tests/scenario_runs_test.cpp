@@ -75,6 +75,49 @@ TEST(ScenarioRuns, HoverStepPasses) {
 
 TEST(ScenarioRuns, HoverTiltedPasses) { run_and_expect_pass("hover_tilted"); }
 
+// Standing on the ground, take-off, landing: on both plants (the ground of
+// omniquad/contact.hpp), with the same numbers to a millimetre.
+TEST(ScenarioRuns, TakeoffAndLandingOnBothPlants) {
+  const ScenarioRun cvode = run_and_expect_pass("takeoff_land");
+  expect_plots(cvode, {"height", "ground_force"});
+  if (test::run_cli({"plugins", "simbody"}, "scenario_runs").code != 0) {
+    GTEST_SKIP() << "the simbody plant is not built";
+  }
+  const ScenarioRun simbody = run_and_expect_pass("takeoff_land", {"--set", "plant.plugin=simbody"});
+  for (std::size_t i = 0; i < cvode.summary["expectations"].size(); ++i) {
+    EXPECT_NEAR(cvode.summary["expectations"][i]["measured"].as<double>(),
+                simbody.summary["expectations"][i]["measured"].as<double>(), 1e-3)
+        << cvode.summary["expectations"][i]["name"].as<std::string>();
+  }
+}
+
+// The ground and a stop condition that can fail: without any task (the rotors
+// at rest), dropped from 0.4 m the vehicle lands and stands (the ground
+// carries its 20.6 N); dropped from 2 m it hits the ground at 6 m/s and the
+// scenario's hard_landing condition ends the run there (exit 1).
+TEST(ScenarioRuns, ADropFromTwoMetresIsAHardLandingStop) {
+  const std::vector<std::string> no_tasks{"--set", "tasks={}", "--set", "signals.actuator_cmd={type: actuator_command}",
+                                          "--set", "expect=[]", "--quiet"};
+  auto drop = [&](const std::string& height, const std::string& tag) {
+    const auto dir = test::temp_dir("scenario_runs_drop_" + tag);
+    std::vector<std::string> args{"run", test::source_path("scenarios/takeoff_land.yaml"), "--out", dir.string(),
+                                  "--set", "initial_state.p_WB=[0, 0, " + height + "]"};
+    args.insert(args.end(), no_tasks.begin(), no_tasks.end());
+    const test::CliResult r = test::run_cli(args, "scenario_runs");
+    return std::make_pair(r, YAML::LoadFile((dir / "summary.json").string()));
+  };
+  const auto [low, low_summary] = drop("0.4", "low");
+  EXPECT_EQ(low.code, 0) << low.out << low.err;
+  EXPECT_NEAR(low_summary["metrics"][2]["measured"].as<double>(), 2.1 * 9.81, 1e-6);  // final_ground_force
+  const auto [high, high_summary] = drop("2", "high");
+  EXPECT_EQ(high.code, 1) << high.out << high.err;
+  EXPECT_NE(high.err.find("stop condition 'hard_landing'"), std::string::npos) << high.err;
+  EXPECT_EQ(high_summary["stopped_by"]["name"].as<std::string>(), "hard_landing");
+  EXPECT_FALSE(high_summary["ok"].as<bool>());
+  // Free fall from 2 m to the feet at 0.12 m: t = sqrt(2 * 1.88 / 9.81) = 0.619 s.
+  EXPECT_NEAR(high_summary["stopped_by"]["t"].as<double>(), std::sqrt(2 * (2 - 0.12 - 0.01) / 9.81), 0.002);
+}
+
 TEST(ScenarioRuns, WallPushPasses) {
   const ScenarioRun run = run_and_expect_pass("wall_push");
   const YAML::Node& summary = run.summary;

@@ -39,3 +39,7 @@ servo:                      # SPT4412LV class digital hobby servo, tilting rotor
 
 end_effector:               # the rigid stick for physical interaction, along +x_B from the body origin
   length: 0.3               # m, tip at L e_x in B (assumption: the paper's stick reaches past the propellers)
+
+landing_gear:               # four feet, one under each arm (the ground contact of both plants)
+  radius: 0.17              # m, the feet's distance from z_B (along the arm directions)
+  height: 0.12              # m, the feet's depth below the body origin (assumption: skids under the servos)

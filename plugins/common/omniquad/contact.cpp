@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <string>
 
@@ -58,7 +59,99 @@ double read_at_least(const Params& p, const char* name, const char* unit, double
   return v;
 }
 
+// The law at one point: its offset from a point of the plane (offset . n =
+// height above it), its velocity, the plane's unit normal n.
+struct PointForce {
+  bool in_contact = false;
+  double delta = 0;         // penetration, > 0 in contact
+  double normal_force = 0;  // f_n >= 0
+  Vec3 force_W = Vec3::Zero();
+};
+
+PointForce point_force(double k, double c, double e, double mu, double v_s, const Vec3& offset_W,
+                       const Vec3& v_W, const Vec3& n) noexcept {
+  PointForce r;
+  r.delta = -offset_W.dot(n);  // delta = -(p - p_plane) . n
+  if (!(r.delta > 0.0)) return r;
+  r.in_contact = true;
+  const double v_n = v_W.dot(n);
+  const double delta_dot = -v_n;  // delta_dot = -v . n
+  const double delta_e = e == 1.0 ? r.delta : std::pow(r.delta, e);
+  // f_n = max(0, delta^e (k + c delta_dot)): Hunt-Crossley, never pulling.
+  const double f_n = std::max(0.0, delta_e * (k + c * delta_dot));
+  r.normal_force = f_n;
+  // f_t = -mu f_n tanh(|v_t| / v_s) v_t / |v_t|,  v_t = v - (v . n) n
+  const Vec3 v_t = v_W - v_n * n;
+  const double speed = v_t.norm();
+  const double x = speed / v_s;
+  const double gain = x > kSmallSlip ? std::tanh(x) / speed : 1.0 / v_s;
+  r.force_W = f_n * n - (mu * f_n * gain) * v_t;
+  return r;
+}
+
 }  // namespace
+
+void declare_ground_params(PluginSpec& spec) {
+  const GroundParams d;
+  spec.param_bool("ground_enabled", d.enabled)
+      .doc("the ground: the landing gear's feet touch the plane z = ground_height of W (omniquad/contact.hpp)");
+  spec.param_double("ground_height", d.height).unit("m").range(-1e6, 1e6).doc("z of the ground plane in W");
+  spec.param_double("ground_stiffness", d.stiffness).unit("N/m^e").range(0.0, 1e9).greater_than(0.0)
+      .doc("k per foot of f_n = max(0, delta^e (k + c delta_dot))");
+  spec.param_double("ground_damping", d.damping).unit("N s/m^(e+1)").range(0.0, 1e12)
+      .doc("Hunt-Crossley damping c per foot");
+  spec.param_double("ground_exponent", d.exponent).unit("1").range(1.0, 3.0).doc("exponent e of the penetration");
+  spec.param_double("ground_friction", d.friction).unit("1").range(0.0, 10.0).doc("Coulomb coefficient mu of a foot");
+  spec.param_double("ground_slip_velocity", d.slip_velocity).unit("m/s").range(0.0, 100.0).greater_than(0.0)
+      .doc("v_s of the feet's friction tanh regularisation");
+  spec.param_double("gear_radius", d.gear_radius).unit("m").range(0.0, 10.0).vehicle("landing_gear.radius")
+      .doc("the feet's distance from z_B, under the arms");
+  spec.param_double("gear_height", d.gear_height).unit("m").range(0.0, 10.0).vehicle("landing_gear.height")
+      .doc("the feet's depth below the body origin");
+}
+
+GroundParams read_ground_params(const Params& p, const VehicleParams& vehicle) {
+  GroundParams g;
+  g.enabled = p.get_bool("ground_enabled");
+  g.height = p.get_double("ground_height");
+  g.stiffness = p.get_double("ground_stiffness");
+  g.damping = p.get_double("ground_damping");
+  g.exponent = p.get_double("ground_exponent");
+  g.friction = p.get_double("ground_friction");
+  g.slip_velocity = p.get_double("ground_slip_velocity");
+  g.gear_radius = p.get_double("gear_radius");
+  g.gear_height = p.get_double("gear_height");
+  for (int i = 0; i < kRotors; ++i) {
+    const double th = vehicle.arm_angle[static_cast<std::size_t>(i)];
+    g.feet_B[static_cast<std::size_t>(i)] = Vec3(g.gear_radius * std::cos(th), g.gear_radius * std::sin(th), -g.gear_height);
+  }
+  return g;
+}
+
+GroundResult ground_contact(const GroundParams& g, const Vec3& p_WB, const Mat3& R_WB, const Vec3& v_WB_W,
+                            const Vec3& w_WB_B) noexcept {
+  GroundResult r;
+  r.clearance = p_WB.z() - g.height;
+  if (!g.enabled) return r;
+  const Vec3 n = Vec3::UnitZ();
+  const Vec3 plane(0.0, 0.0, g.height);
+  r.clearance = std::numeric_limits<double>::infinity();
+  for (const Vec3& foot_B : g.feet_B) {
+    const Vec3 foot_W = p_WB + R_WB * foot_B;
+    const Vec3 v_foot_W = v_WB_W + R_WB * w_WB_B.cross(foot_B);
+    const PointForce f = point_force(g.stiffness, g.damping, g.exponent, g.friction, g.slip_velocity,
+                                     foot_W - plane, v_foot_W, n);
+    r.clearance = std::min(r.clearance, -f.delta);
+    if (!f.in_contact) continue;
+    ++r.feet_in_contact;
+    r.normal_force += f.normal_force;
+    r.force_W += f.force_W;
+    const Vec3 f_B = R_WB.transpose() * f.force_W;
+    r.force_B += f_B;
+    r.torque_B += foot_B.cross(f_B);  // r_i x f_i, about the origin
+  }
+  return r;
+}
 
 void declare_contact_params(PluginSpec& spec) {
   const ContactParams d;  // the defaults
@@ -119,27 +212,13 @@ ContactResult wall_contact(const ContactParams& c, const Vec3& p_WB, const Mat3&
   r.tip_velocity_W = v_WB_W + R_WB * w_WB_B.cross(r_B);  // v_tip_W = v_WB_W + R_WB (w x L e_x)
   if (!c.enabled) return r;
 
-  const Vec3& n = c.normal_W;
-  const double delta = -(r.tip_W - c.wall_point_W).dot(n);  // delta = -(p_tip - p_wall) . n
-  r.penetration = delta;
-  if (!(delta > 0.0)) return r;  // free (also for a non-finite pose)
+  const PointForce f = point_force(c.stiffness, c.damping, c.exponent, c.friction, c.slip_velocity,
+                                   r.tip_W - c.wall_point_W, r.tip_velocity_W, c.normal_W);
+  r.penetration = f.delta;
+  if (!f.in_contact) return r;  // free (also for a non-finite pose)
   r.in_contact = true;
-
-  const double v_n = r.tip_velocity_W.dot(n);
-  const double delta_dot = -v_n;  // delta_dot = -v_tip . n
-  const double delta_e = c.exponent == 1.0 ? delta : std::pow(delta, c.exponent);
-  // f_n = max(0, delta^e (k + c delta_dot)): Hunt-Crossley, never pulling.
-  const double f_n = std::max(0.0, delta_e * (c.stiffness + c.damping * delta_dot));
-  r.normal_force = f_n;
-
-  // f_t = -mu f_n tanh(|v_t| / v_s) v_t / |v_t|,  v_t = v_tip - (v_tip . n) n
-  const Vec3 v_t = r.tip_velocity_W - v_n * n;
-  const double speed = v_t.norm();
-  const double x = speed / c.slip_velocity;
-  const double gain = x > kSmallSlip ? std::tanh(x) / speed : 1.0 / c.slip_velocity;
-  const Vec3 f_t = -(c.friction * f_n * gain) * v_t;
-
-  r.force_W = f_n * n + f_t;
+  r.normal_force = f.normal_force;
+  r.force_W = f.force_W;
   r.force_B = R_WB.transpose() * r.force_W;  // f_B = R_WB^T (f_n n + f_t)
   r.torque_B = r_B.cross(r.force_B);         // tau_B = (L e_x) x f_B
   return r;

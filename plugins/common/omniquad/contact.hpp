@@ -26,6 +26,14 @@
 // The wrench on the body about its origin, in B:
 //   f_B = R_WB^T (f_n n_W + f_t),  tau_B = (L e_x) x f_B.
 //
+// The ground (ground_contact below) is the same law at each foot of the
+// landing gear: a horizontal plane z = h (normal e_z), foot i at
+// r_i = (rho cos theta_i, rho sin theta_i, -d) in B (under arm i: radius rho
+// = landing_gear.radius, depth d = landing_gear.height of the vehicle file),
+// so a vehicle can stand, take off and land. Each foot in contact adds
+// f_i (normal along e_z and friction in the plane), the wrench about the
+// origin is sum_i [R_WB^T f_i; r_i x R_WB^T f_i] in B.
+//
 // Real-time safe (fixed-size Eigen, no allocation, noexcept). Include as
 // "omniquad/contact.hpp", link omniquad_model. Parameters, defaults and
 // measurements: plugins/plant/cvode/README.md, "Wall contact".
@@ -33,6 +41,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include <array>
 
 #include "omniexec/plugin.hpp"
 #include "omniquad/vehicle.hpp"
@@ -69,6 +79,45 @@ struct ContactResult {
   Vec3 tip_W = Vec3::Zero();     ///< tip position p_tip_W, m, W
   Vec3 tip_velocity_W = Vec3::Zero();  ///< tip velocity v_tip_W, m/s, W
 };
+
+/// The ground: the plane z = height of W, the gear's feet in B, and the law
+/// (defaults: each foot k = 5000 N/m, so the 2.1 kg vehicle stands 1 mm
+/// deep on four feet; c / k = 25 s/m as the wall's, no bounce from a
+/// 1 m/s landing; mu = 0.5).
+struct GroundParams {
+  bool enabled = true;            ///< no ground when false
+  double height = 0.0;            ///< m, z of the ground plane in W
+  double stiffness = 5000.0;      ///< k per foot, N/m^e
+  double damping = 1.25e5;        ///< c per foot, N s/m^(e+1)
+  double exponent = 1.0;          ///< e in [1, 3]
+  double friction = 0.5;          ///< mu
+  double slip_velocity = 0.01;    ///< v_s, m/s
+  double gear_radius = 0.17;      ///< m, feet at this distance from z_B under the arms
+  double gear_height = 0.12;      ///< m, feet this far below the body origin
+  std::array<Vec3, kRotors> feet_B{};  ///< foot positions in B (from the above and the arm angles)
+};
+
+struct GroundResult {
+  int feet_in_contact = 0;
+  double normal_force = 0;       ///< sum of the feet's normal forces, N
+  /// m: the lowest foot's height above the ground (< 0: penetration); the
+  /// body origin's height when the ground is disabled.
+  double clearance = 0;
+  Vec3 force_W = Vec3::Zero();   ///< total ground force, W
+  Vec3 force_B = Vec3::Zero();   ///< the same in B
+  Vec3 torque_B = Vec3::Zero();  ///< about the body origin, B
+};
+
+/// Declare the ground parameters: ground_enabled (bool, true), ground_height
+/// (m, 0), ground_stiffness, ground_damping, ground_exponent,
+/// ground_friction, ground_slip_velocity; gear_radius (m, vehicle key
+/// landing_gear.radius), gear_height (m, landing_gear.height).
+void declare_ground_params(omniexec::PluginSpec& spec);
+/// Read them; the feet from the arm angles of `vehicle`.
+GroundParams read_ground_params(const omniexec::Params& params, const VehicleParams& vehicle);
+/// The ground law for a body at p_WB, R_WB, v_WB_W, w_WB_B. Real-time safe.
+GroundResult ground_contact(const GroundParams& g, const Vec3& p_WB, const Mat3& R_WB, const Vec3& v_WB_W,
+                            const Vec3& w_WB_B) noexcept;
 
 /// Declare the contact parameters on a plant, each with unit, range and
 /// default; one declaration for every plant:

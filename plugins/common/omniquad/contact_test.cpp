@@ -361,3 +361,101 @@ TEST(Contact, ReaderRefusesWithoutTheValidator) {
 
 }  // namespace
 }  // namespace omniquad
+
+// --- The ground at the landing gear's feet ---------------------------------
+
+namespace omniquad {
+namespace {
+
+GroundParams ground(const std::string& overrides = "{}") {
+  static const PluginSpec spec = [] {
+    PluginSpec s;
+    declare_ground_params(s);
+    return s;
+  }();
+  static const omniexec::ConfigNode vehicle = omniexec::load_config_file(kVehicleFile, "vehicle file");
+  return read_ground_params(
+      omniexec::validate_params(spec, "contact_test", omniexec::parse_config_text(overrides, "params", "params"),
+                                &vehicle),
+      VehicleParams{});
+}
+
+TEST(Ground, FeetFromTheVehicleFileUnderTheArms) {
+  const GroundParams g = ground();
+  EXPECT_TRUE(g.enabled);
+  EXPECT_EQ(g.gear_radius, 0.17);  // landing_gear.radius of scenarios/vehicles/omniquad.yaml
+  EXPECT_EQ(g.gear_height, 0.12);
+  const VehicleParams v;
+  for (int i = 0; i < kRotors; ++i) {
+    const double th = v.arm_angle[static_cast<std::size_t>(i)];
+    expect_vec(g.feet_B[static_cast<std::size_t>(i)], Vec3(0.17 * std::cos(th), 0.17 * std::sin(th), -0.12), kTol);
+  }
+}
+
+TEST(Ground, FreeAboveItAndTheClearanceIsTheLowestFoot) {
+  const GroundParams g = ground();
+  const GroundResult r = ground_contact(g, Vec3(0, 0, 1.0), kLevel, kZero, kZero);
+  EXPECT_EQ(r.feet_in_contact, 0);
+  EXPECT_EQ(r.normal_force, 0.0);
+  expect_vec(r.force_W, kZero, 0.0);
+  EXPECT_NEAR(r.clearance, 1.0 - 0.12, kTol);
+  // Rolled by 0.3 rad: the lowest foot is r sin(45 deg) sin(0.3) lower.
+  const Mat3 roll = Eigen::AngleAxisd(0.3, Vec3::UnitX()).toRotationMatrix();
+  const GroundResult t = ground_contact(g, Vec3(0, 0, 1.0), roll, kZero, kZero);
+  const double lowest = 1.0 - 0.12 * std::cos(0.3) - 0.17 * std::sin(std::numbers::pi / 4) * std::sin(0.3);
+  EXPECT_NEAR(t.clearance, lowest, kTol);
+  // Disabled: no force anywhere, the clearance is the body's height.
+  const GroundParams off = ground("{ground_enabled: false}");
+  const GroundResult o = ground_contact(off, Vec3(0, 0, -1.0), kLevel, Vec3(0, 0, -5), kZero);
+  EXPECT_EQ(o.feet_in_contact, 0);
+  expect_vec(o.force_W, kZero, 0.0);
+  EXPECT_EQ(o.clearance, -1.0);
+}
+
+TEST(Ground, StandingLevelTheFourFeetCarryTheWeightWithoutTorque) {
+  const GroundParams g = ground();
+  // 1 mm into the ground, at rest: each foot k delta = 5 N, 20 N in all.
+  const GroundResult r = ground_contact(g, Vec3(0.3, -0.2, 0.12 - 1e-3), kLevel, kZero, kZero);
+  EXPECT_EQ(r.feet_in_contact, 4);
+  EXPECT_NEAR(r.normal_force, 4 * 5000.0 * 1e-3, 1e-9);
+  expect_vec(r.force_W, Vec3(0, 0, 20.0), 1e-9);
+  expect_vec(r.force_B, Vec3(0, 0, 20.0), 1e-9);
+  expect_vec(r.torque_B, kZero, 1e-9);  // symmetric feet
+  EXPECT_NEAR(r.clearance, -1e-3, kTol);
+}
+
+TEST(Ground, OneFootDownTurnsTheBodyAndFrictionOpposesSliding) {
+  const GroundParams g = ground("{ground_friction: 0.5}");
+  // Rolled so that only the feet on -y... touch: roll +0.2 rad lowers the feet at y < 0.
+  const Mat3 roll = Eigen::AngleAxisd(0.2, Vec3::UnitX()).toRotationMatrix();
+  const double low = 0.12 * std::cos(0.2) + 0.17 * std::sin(std::numbers::pi / 4) * std::sin(0.2);
+  const GroundResult r = ground_contact(g, Vec3(0, 0, low - 1e-3), roll, kZero, kZero);
+  EXPECT_EQ(r.feet_in_contact, 2);  // arms at -45 and -135 deg
+  EXPECT_LT(r.torque_B.x(), 0.0);   // pushes the low side up: a roll back towards level
+  // Sliding along +x: friction along -x, at most mu f_n.
+  const GroundResult s = ground_contact(g, Vec3(0, 0, 0.12 - 1e-3), kLevel, Vec3(1.0, 0, 0), kZero);
+  EXPECT_LT(s.force_W.x(), 0.0);
+  EXPECT_NEAR(-s.force_W.x(), 0.5 * s.normal_force, 1e-9);  // tanh(100) = 1
+  EXPECT_NEAR(s.force_W.y(), 0.0, 1e-12);
+  // Landing at 1 m/s: the damping adds to the spring, never pulls when leaving.
+  const GroundResult land = ground_contact(g, Vec3(0, 0, 0.12 - 1e-3), kLevel, Vec3(0, 0, -1.0), kZero);
+  EXPECT_NEAR(land.normal_force, 4 * 1e-3 * (5000.0 + 1.25e5 * 1.0), 1e-6);
+  const GroundResult leave = ground_contact(g, Vec3(0, 0, 0.12 - 1e-3), kLevel, Vec3(0, 0, 1.0), kZero);
+  EXPECT_EQ(leave.normal_force, 0.0);
+  EXPECT_EQ(leave.feet_in_contact, 4);
+}
+
+TEST(Ground, Refusals) {
+  for (const char* bad : {"{ground_stiffness: 0}", "{ground_slip_velocity: 0}", "{ground_exponent: 4}",
+                          "{gear_radius: -1}", "{ground_friction: -0.1}"}) {
+    try {
+      ground(bad);
+      ADD_FAILURE() << bad << ": accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(bad).substr(1, 8)), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace omniquad

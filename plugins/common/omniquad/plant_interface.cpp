@@ -16,7 +16,6 @@ void declare_plant_interface(omniexec::PluginSpec& spec) {
   using omniexec::Scalar;
   using omniexec::State;
   using omniexec::Wrench;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   declare_vehicle_params(spec, kAll);
   spec.param_double("gravity", 9.81).unit("m/s^2").range(0.0, 1000.0)
       .doc("gravitational acceleration g along -z of W; 0 = none");
@@ -29,6 +28,7 @@ void declare_plant_interface(omniexec::PluginSpec& spec) {
            "false: at the actuator command present at activation (zeros before the "
            "allocator has run)");
   declare_contact_params(spec);
+  declare_ground_params(spec);
   spec.param_double("noise_position", 0.0).unit("m").nonnegative()
       .doc("standard deviation of the noise on p_WB of `state`, per axis of W");
   spec.param_double("noise_attitude", 0.0).unit("rad").range(0.0, 1.0)
@@ -59,6 +59,11 @@ void declare_plant_interface(omniexec::PluginSpec& spec) {
   spec.output<Scalar>("contact_penetration",
                       "penetration delta of the tip into the wall [m] (value): > 0 in contact, "
                       "< 0 minus the tip's distance from the wall; 0 without a wall");
+  spec.output<Scalar>("ground_normal_force",
+                      "sum of the landing gear feet's normal forces from the ground [N] (value; 0 in the air)");
+  spec.output<Scalar>("ground_clearance",
+                      "height of the lowest foot above the ground [m] (value): < 0 pressed into it; the body "
+                      "origin's height when ground_enabled is false");
 }
 
 void PlantOutputs::bind(const omniexec::Ports& ports) {
@@ -67,12 +72,14 @@ void PlantOutputs::bind(const omniexec::Ports& ports) {
   contact = &ports.output<omniexec::Wrench>("contact");
   normal_force = &ports.output<omniexec::Scalar>("contact_normal_force");
   penetration = &ports.output<omniexec::Scalar>("contact_penetration");
+  ground_force = &ports.output<omniexec::Scalar>("ground_normal_force");
+  ground_clearance = &ports.output<omniexec::Scalar>("ground_clearance");
 }
 
 void PlantOutputs::write(const omniexec::State& s, const ActuatorModels& actuators, double t,
                          const Vec3& ext_f, const Vec3& ext_tau, bool ext_in_body,
                          const Vec3& drag_translational, const Vec3& drag_rotational,
-                         const ContactParams& contact_params) noexcept {
+                         const ContactParams& contact_params, const GroundParams& ground) noexcept {
   omniexec::ActuatorState& a = *actuator;
   for (int i = 0; i < kRotors; ++i) {
     a.omega[i] = actuators.rotor(i).speed(t);
@@ -95,6 +102,13 @@ void PlantOutputs::write(const omniexec::State& s, const ActuatorModels& actuato
   const ContactResult c = wall_contact(contact_params, p_W, R_WB, v_W, w_B);
   f_B += c.force_B;
   tau_B += c.torque_B;
+  const GroundResult g = ground_contact(ground, p_W, R_WB, v_W, w_B);
+  if (g.feet_in_contact > 0) {
+    f_B += g.force_B;
+    tau_B += g.torque_B;
+  }
+  ground_force->value = g.normal_force;
+  ground_clearance->value = g.clearance;
   const Vec3 tau_c_W = R_WB * c.torque_B;
   for (int i = 0; i < 3; ++i) {
     contact->f[i] = c.force_W[i];

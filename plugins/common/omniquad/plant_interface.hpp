@@ -17,7 +17,7 @@ namespace omniquad {
 ///   inputs  actuator_cmd (ActuatorCommand), external_wrench (Wrench, optional)
 ///   outputs state, state_true (State), actuator_state (ActuatorState),
 ///           truth_wrench, contact (Wrench), contact_normal_force,
-///           contact_penetration (Scalar)
+///           contact_penetration, ground_normal_force, ground_clearance (Scalar)
 /// Parameters: the vehicle's (kAll), gravity, drag_translational,
 /// drag_rotational, start_at_hover, the contact law's, noise_position,
 /// noise_attitude, noise_velocity, noise_angular_rate.
@@ -40,16 +40,19 @@ struct PlantOutputs {
   omniexec::Wrench* contact = nullptr;
   omniexec::Scalar* normal_force = nullptr;
   omniexec::Scalar* penetration = nullptr;
+  omniexec::Scalar* ground_force = nullptr;
+  omniexec::Scalar* ground_clearance = nullptr;
 
   /// Non-real-time: resolve the ports declared by declare_plant_interface.
   void bind(const omniexec::Ports& ports);
   /// Real-time: actuator_state from the models at time t; truth_wrench in B
   /// = the external input (f, tau given in B when ext_in_body, else in W) +
-  /// linear drag + the wall contact, all at the true state s; the contact
-  /// outputs (force and its torque about the body origin in W).
+  /// linear drag + the wall contact + the ground, all at the true state s;
+  /// the contact outputs (force and its torque about the body origin in W)
+  /// and the ground's (normal force, clearance).
   void write(const omniexec::State& s, const ActuatorModels& actuators, double t,
              const Vec3& ext_f, const Vec3& ext_tau, bool ext_in_body, const Vec3& drag_translational,
-             const Vec3& drag_rotational, const ContactParams& contact) noexcept;
+             const Vec3& drag_rotational, const ContactParams& contact, const GroundParams& ground) noexcept;
 };
 
 }  // namespace omniquad

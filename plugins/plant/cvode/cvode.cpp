@@ -18,7 +18,9 @@
 // inside the tick. Drag: f_drag_B = -D_t R_WB^T v_WB_W, tau_drag_B = -D_r w_WB_B.
 // Wall contact (omniquad/contact.hpp, the law the Simbody plant shares):
 // f_c_W on the stick tip p_WB + R_WB L e_x, tau_c_B = (L e_x) x R_WB^T f_c_W,
-// evaluated at the solver's own state in every right-hand side.
+// evaluated at the solver's own state in every right-hand side; the ground
+// (the same law at the landing gear's feet, plane z = ground_height) likewise,
+// its force in f_c_W and its torque in tau_c_B.
 // m and J: total mass and the inertia with all tilts at zero, constant: the
 // standard approximation for a tilt-rotor as one rigid body (each arm
 // group's CoM lies on its tilt axis, so tilting only turns its own small
@@ -79,6 +81,7 @@ struct RigidBody final : OdeSystem {
   const omniquad::VehicleParams* vehicle = nullptr;
   const omniquad::ActuatorModels* actuators = nullptr;
   const omniquad::ContactParams* contact = nullptr;  // the wall (contact->enabled: there is one)
+  const omniquad::GroundParams* ground = nullptr;    // the ground (ground->enabled: there is one)
   double mass = 1.0;
   double inv_mass = 1.0;
   double gravity = 9.81;
@@ -140,6 +143,15 @@ struct RigidBody final : OdeSystem {
       const omniquad::ContactResult c = omniquad::wall_contact(*contact, p_W, R_WB, v_W, w_B);
       f_ext_W += c.force_W;
       tau_ext_B += c.torque_B;
+    }
+    // Ground at the landing gear's feet (omniquad/contact.hpp): added only
+    // while a foot touches, so a flight that never lands is unchanged.
+    if (ground->enabled) {
+      const omniquad::GroundResult g = omniquad::ground_contact(*ground, p_W, R_WB, v_W, w_B);
+      if (g.feet_in_contact > 0) {
+        f_ext_W += g.force_W;
+        tau_ext_B += g.torque_B;
+      }
     }
 
     Map3 p_dot(xdot);
@@ -223,6 +235,8 @@ class CvodePlant final : public Plant {
     body_.drag_rotational = drag_and_noise.drag_rotational;
     contact_ = omniquad::read_contact_params(params);
     body_.contact = &contact_;
+    ground_ = omniquad::read_ground_params(params, vehicle_);
+    body_.ground = &ground_;
 
     noise_ = drag_and_noise.noise;
     noise_seed_ = ctx.stream_seed("noise");
@@ -386,7 +400,7 @@ class CvodePlant final : public Plant {
     // actuator_state, truth_wrench (external input + drag + contact, in B)
     // and the contact outputs, at the end state.
     outputs_.write(s, actuators_, integrator_.time(), body_.ext_f, body_.ext_tau, body_.ext_in_body,
-                   body_.drag_translational, body_.drag_rotational, contact_);
+                   body_.drag_translational, body_.drag_rotational, contact_, ground_);
   }
 
   bool fail(const char* why) noexcept {
@@ -407,6 +421,7 @@ class CvodePlant final : public Plant {
   omniquad::VehicleParams vehicle_;
   omniquad::ActuatorModels actuators_;
   omniquad::ContactParams contact_;
+  omniquad::GroundParams ground_;
   RigidBody body_;
   OdeIntegrator integrator_;
   double period_ = 1e-3;

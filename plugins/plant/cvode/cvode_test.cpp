@@ -94,7 +94,7 @@ TEST(CvodePlant, DescriptorAndPorts) {
   EXPECT_EQ(in[1].name, "external_wrench");
   EXPECT_EQ(in[1].type, SignalType::Wrench);
   EXPECT_TRUE(in[1].optional);
-  ASSERT_EQ(out.size(), 7u);
+  ASSERT_EQ(out.size(), 9u);
   EXPECT_EQ(out[0].name, "state");
   EXPECT_EQ(out[0].type, SignalType::State);
   EXPECT_EQ(out[1].name, "state_true");
@@ -109,6 +109,10 @@ TEST(CvodePlant, DescriptorAndPorts) {
   EXPECT_EQ(out[5].type, SignalType::Scalar);
   EXPECT_EQ(out[6].name, "contact_penetration");
   EXPECT_EQ(out[6].type, SignalType::Scalar);
+  EXPECT_EQ(out[7].name, "ground_normal_force");
+  EXPECT_EQ(out[7].type, SignalType::Scalar);
+  EXPECT_EQ(out[8].name, "ground_clearance");
+  EXPECT_EQ(out[8].type, SignalType::Scalar);
   for (const auto& p : h.spec().params()) {
     EXPECT_FALSE(p.unit.empty()) << p.name;
     EXPECT_FALSE(p.doc.empty()) << p.name;
@@ -173,7 +177,7 @@ SpinDrift spin(const std::string& tolerances) {
   s0.w_WB_B[0] = 1.0;
   s0.w_WB_B[1] = 10.0;
   s0.w_WB_B[2] = 1.0;
-  PluginHarness h("cvode", "{gravity: 0, start_at_hover: false, " + tolerances + "}",
+  PluginHarness h("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false, " + tolerances + "}",
                   with_state(s0));
   h.configure();
   set_command(h, 0.0, 0.0);
@@ -281,7 +285,7 @@ TEST(CvodePlant, RotorLagThroughOutputs) {
   constexpr double kTolV = 1e-9;
   constexpr double kW = 1000.0;
   constexpr double kTau = 0.0125;
-  PluginHarness h("cvode", "{gravity: 0, start_at_hover: false, rtol: 1e-10, atol: 1e-12}",
+  PluginHarness h("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false, rtol: 1e-10, atol: 1e-12}",
                   with_state(level_at(0, 0, 0)));
   h.configure();
   set_command(h, 0.0, 0.0);
@@ -327,7 +331,7 @@ TEST(CvodePlant, ServoLagThroughOutputs) {
     auto ramp = [&](double x) { return kR * (x - kTau * (1.0 - std::exp(-x / kTau))); };
     return s < t_r ? ramp(s) : kH + (ramp(t_r) - kH) * std::exp(-(s - t_r) / kTau);
   };
-  PluginHarness h("cvode", "{gravity: 0, start_at_hover: false}", with_state(level_at(0, 0, 0)));
+  PluginHarness h("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false}", with_state(level_at(0, 0, 0)));
   h.configure();
   set_command(h, 0.0, 0.0);
   h.activate(0.0);
@@ -355,7 +359,7 @@ TEST(CvodePlant, ExternalWrenchPulse) {
   State s0 = level_at(0, 0, 0);
   s0.q_WB[0] = std::cos(std::numbers::pi / 4);
   s0.q_WB[3] = std::sin(std::numbers::pi / 4);
-  PluginHarness h("cvode", "{gravity: 0, start_at_hover: false, rtol: 1e-10, atol: 1e-12}",
+  PluginHarness h("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false, rtol: 1e-10, atol: 1e-12}",
                   with_state(s0));
   h.configure();
   set_command(h, 0.0, 0.0);
@@ -411,7 +415,7 @@ TEST(CvodePlant, LinearDrag) {
   State s0 = level_at(0, 0, 0);
   s0.v_WB_W[0] = 2.0;
   PluginHarness h("cvode",
-                  "{gravity: 0, start_at_hover: false, drag_translational: [0.42, 0.42, 0.42], "
+                  "{gravity: 0, ground_enabled: false, start_at_hover: false, drag_translational: [0.42, 0.42, 0.42], "
                   "rtol: 1e-10, atol: 1e-12}",
                   with_state(s0));
   h.configure();
@@ -584,7 +588,7 @@ TEST(CvodePlant, CommandChangingEveryTick) {
 // wrench input and the contact act. The level body's tip (L = 0.3 m, vehicle
 // file) is at p_x + 0.3.
 constexpr const char* kWall =
-    "gravity: 0, start_at_hover: false, contact_enabled: true, wall_point: [1.5, 0, 0], "
+    "gravity: 0, ground_enabled: false, start_at_hover: false, contact_enabled: true, wall_point: [1.5, 0, 0], "
     "wall_normal: [-1, 0, 0]";
 
 // A body pushed against the wall by a constant force F along +x_W settles
@@ -780,7 +784,7 @@ TEST(CvodePlant, ImpactAtDefaultTolerances) {
 // Contact disabled (the default): no wall, whatever the geometry, and the
 // contact outputs are zero.
 TEST(CvodePlant, NoContactByDefault) {
-  PluginHarness h("cvode", "{gravity: 0, start_at_hover: false}",
+  PluginHarness h("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false}",
                   with_state(level_at(5.0, 0.0, 0.0)));  // the tip far behind the default plane x = 2
   h.configure();
   set_command(h, 0.0, 0.0);
@@ -822,7 +826,7 @@ TEST(CvodePlant, NonFiniteCommandIsHeld) {
 // A finite but enormous torque makes w' overflow: advance() returns false
 // and failure_reason() names the state.
 TEST(CvodePlant, NonFiniteStateFails) {
-  PluginHarness h("cvode", "{gravity: 0, start_at_hover: false}", with_state(level_at(0, 0, 0)));
+  PluginHarness h("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false}", with_state(level_at(0, 0, 0)));
   h.configure();
   set_command(h, 0.0, 0.0);
   h.activate(0.0);

@@ -22,7 +22,8 @@
 // with, on arm body A_i: thrust f_i = k_f omega_i(t)^2 along its tilted z
 // axis n_i at the rotor centre and the drag torque s_i k_m f_i n_i; on the
 // base: f_ext (frame per the input), drag -D_t v_B and -D_r w_B, the contact
-// force f_c_W at the stick tip L e_x (omniquad/contact.hpp); gravity on every
+// force f_c_W at the stick tip L e_x (omniquad/contact.hpp), the ground at the
+// landing gear's feet (the same law) as a wrench about the origin; gravity on every
 // body. omega_i(t) is the exact value of the shared omniquad::ActuatorModels
 // at the integrator's own times, alpha_i and alpha_i' at the period's ends.
 // See README.md for the parameters, the tilt drive, the integrators and the
@@ -74,6 +75,7 @@ struct VehicleDrive final : sb::Drive {
   const omniquad::VehicleParams* vehicle = nullptr;
   const omniquad::ActuatorModels* actuators = nullptr;
   const omniquad::ContactParams* contact = nullptr;
+  const omniquad::GroundParams* ground = nullptr;
   Vec3 drag_translational = Vec3::Zero();  // D_t, B axes [N s/m]
   Vec3 drag_rotational = Vec3::Zero();     // D_r, B axes [N m s/rad]
   // External wrench held over the period, in its own frame, about the origin.
@@ -111,6 +113,15 @@ struct VehicleDrive final : sb::Drive {
     // model: the same torque (L e_x) x f_c_B as the cvode plant's).
     Vec3 f_tip_W = Vec3::Zero();
     if (contact->enabled) f_tip_W = omniquad::wall_contact(*contact, p_W, R_WB, v_W, w_B).force_W;
+    // Ground at the landing gear's feet, as a wrench about the origin (the
+    // cvode plant's law and code), only while a foot touches.
+    if (ground->enabled) {
+      const omniquad::GroundResult g = omniquad::ground_contact(*ground, p_W, R_WB, v_W, w_B);
+      if (g.feet_in_contact > 0) {
+        f_W += g.force_W;
+        tau_W += R_WB * g.torque_B;
+      }
+    }
     for (int i = 0; i < 3; ++i) {
       out.force_W[i] = f_W[i];
       out.torque_W[i] = tau_W[i];
@@ -156,6 +167,8 @@ class SimbodyPlant final : public Plant {
     drive_.drag_rotational = drag_and_noise.drag_rotational;
     contact_ = omniquad::read_contact_params(params);
     drive_.contact = &contact_;
+    ground_ = omniquad::read_ground_params(params, vehicle_);
+    drive_.ground = &ground_;
 
     noise_ = drag_and_noise.noise;
     noise_seed_ = ctx.stream_seed("noise");
@@ -316,7 +329,7 @@ class SimbodyPlant final : public Plant {
     // actuator_state, truth_wrench (external input + drag + contact, in B)
     // and the contact outputs, at the end state.
     outputs_.write(s, actuators_, model_->time(), drive_.ext_f, drive_.ext_tau, drive_.ext_in_body,
-                   drive_.drag_translational, drive_.drag_rotational, contact_);
+                   drive_.drag_translational, drive_.drag_rotational, contact_, ground_);
   }
 
   bool fail(const char* why) noexcept {
@@ -327,6 +340,7 @@ class SimbodyPlant final : public Plant {
   omniquad::VehicleParams vehicle_;
   omniquad::ActuatorModels actuators_;
   omniquad::ContactParams contact_;
+  omniquad::GroundParams ground_;
   VehicleDrive drive_;
   std::unique_ptr<sb::VehicleModel> model_;
   double period_ = 1e-3;

@@ -62,7 +62,7 @@ std::vector<Counts> plugin_allocations(const std::string& integrator) {
   o.has_initial_state = true;
   PluginHarness h("simbody",
                            "{integrator: " + integrator +
-                               ", contact_enabled: true, wall_point: [0.25, 0, 0], "
+                               ", ground_enabled: false, contact_enabled: true, wall_point: [0.25, 0, 0], "
                                "noise_position: 0.001, noise_attitude: 0.001}",
                            o);
   h.configure();

@@ -248,7 +248,7 @@ SpinDrift spin(const std::string& integrator) {
   s0.w_WB_B[1] = 10.0;
   s0.w_WB_B[2] = 1.0;
   PluginHarness h("simbody",
-                  "{gravity: 0, start_at_hover: false, integrator: " + integrator + "}",
+                  "{gravity: 0, ground_enabled: false, start_at_hover: false, integrator: " + integrator + "}",
                   with_state(s0));
   h.configure();
   set_command(h, 0.0, 0.0);
@@ -329,8 +329,8 @@ void tilt_reaction(const std::string& integrator) {
   for (const std::string plant : {"simbody", "cvode"}) {
     PluginHarness h(plant,
                     plant == "simbody"
-                        ? "{gravity: 0, start_at_hover: false, integrator: " + integrator + "}"
-                        : std::string("{gravity: 0, start_at_hover: false}"),
+                        ? "{gravity: 0, ground_enabled: false, start_at_hover: false, integrator: " + integrator + "}"
+                        : std::string("{gravity: 0, ground_enabled: false, start_at_hover: false}"),
                     with_state(level_at(0, 0, 0)));
     h.configure();
     set_command(h, 0.0, 0.0);
@@ -376,8 +376,8 @@ TEST(SimbodyPlant, TiltStepTurnsTheBaseAgainstTheArmRungeKutta3) {
 // plants' own time values differing by an ulp (measured: equal).
 TEST(SimbodyPlant, ActuatorLagEqualsCvodePlant) {
   constexpr double kTol = 1e-12;
-  PluginHarness s("simbody", "{gravity: 0, start_at_hover: false}", with_state(level_at(0, 0, 0)));
-  PluginHarness c("cvode", "{gravity: 0, start_at_hover: false}", with_state(level_at(0, 0, 0)));
+  PluginHarness s("simbody", "{gravity: 0, ground_enabled: false, start_at_hover: false}", with_state(level_at(0, 0, 0)));
+  PluginHarness c("cvode", "{gravity: 0, ground_enabled: false, start_at_hover: false}", with_state(level_at(0, 0, 0)));
   s.configure();
   c.configure();
   set_command(s, 0.0, 0.0);
@@ -422,7 +422,7 @@ TEST(SimbodyPlant, ExternalWrenchPulse) {
   State s0 = level_at(0, 0, 0);
   s0.q_WB[0] = std::cos(std::numbers::pi / 4);
   s0.q_WB[3] = std::sin(std::numbers::pi / 4);
-  PluginHarness h("simbody", "{gravity: 0, start_at_hover: false}", with_state(s0));
+  PluginHarness h("simbody", "{gravity: 0, ground_enabled: false, start_at_hover: false}", with_state(s0));
   h.configure();
   set_command(h, 0.0, 0.0);
   h.activate(0.0);
@@ -465,7 +465,7 @@ void wall_contact(const std::string& integrator, double tol_rel) {
   s0.q_WB[0] = std::cos(yaw / 2);
   s0.q_WB[3] = std::sin(yaw / 2);
   const std::string contact =
-      "gravity: 0, start_at_hover: false, contact_enabled: true, wall_point: [0.5, 0, 0], "
+      "gravity: 0, ground_enabled: false, start_at_hover: false, contact_enabled: true, wall_point: [0.5, 0, 0], "
       "wall_normal: [-1, 0, 0], contact_friction: 0";
   PluginHarness s("simbody", "{" + contact + ", integrator: " + integrator + "}", with_state(s0));
   PluginHarness c("cvode", "{" + contact + ", rtol: 1e-10, atol: 1e-12}", with_state(s0));
