@@ -44,6 +44,7 @@ static_assert(kLayoutMatches<omniexec_dds_ActuatorCommand, ActuatorCommand>);
 static_assert(kLayoutMatches<omniexec_dds_ActuatorState, ActuatorState>);
 static_assert(sizeof(omniexec_dds_Timing) == 5 * sizeof(double));
 static_assert(kLayoutMatches<omniexec_dds_ServoLag, ServoLag>);
+static_assert(kLayoutMatches<omniexec_dds_AllocationStatus, AllocationStatus>);
 // Sticks and HapticFeedback: header, the signal verbatim, then seq and
 // stamp_ns (filled by the writer thread).
 template <class Sample, class Signal>
@@ -67,6 +68,7 @@ const dds_topic_descriptor_t* descriptor_for(SignalType type) {
     case SignalType::Sticks: return &omniexec_dds_Sticks_desc;
     case SignalType::HapticFeedback: return &omniexec_dds_HapticFeedback_desc;
     case SignalType::ServoLag: return &omniexec_dds_ServoLag_desc;
+    case SignalType::AllocationStatus: return &omniexec_dds_AllocationStatus_desc;
     default: return nullptr;
   }
 }

@@ -90,6 +90,14 @@ inline constexpr int kStickAxes = 4;
 
 #define OMNIEXEC_SCALAR_FIELDS(F) F(value, 1, "1", "-", "", Value, "", "a dimensionless scalar")
 
+#define OMNIEXEC_ALLOCATION_STATUS_FIELDS(F)                                              \
+  F(rotor_limit, kMaxActuators, "enum", "-", "", Enum, "", "rotor i: -1 at omega_min, 0 free, 1 at omega_max") \
+  F(tilt_limit, kMaxActuators, "enum", "-", "", Enum, "", "tilt i: -2 / 2 at the low / high end of its rate window, -1 / 1 at alpha_min / alpha_max, 0 free") \
+  F(count, 1, "1", "-", "", Count, "", "number of actuators in use")                                \
+  F(saturated, 1, "1", "-", "", Flag, "", "1 when a limit holds and the requested wrench is not made") \
+  F(saturated_count, 1, "1", "-", "", Count, "", "steps saturated since start (cumulative)")        \
+  F(iterations, 1, "1", "-", "", Count, "", "solver iterations of this step")
+
 // The list of all signal types: (CppName, yaml_name, FIELDS macro).
 #define OMNIEXEC_SIGNAL_TYPES(X)                                   \
   X(State, "state", OMNIEXEC_STATE_FIELDS)                         \
@@ -101,7 +109,8 @@ inline constexpr int kStickAxes = 4;
   X(HapticFeedback, "haptic_feedback", OMNIEXEC_HAPTIC_FEEDBACK_FIELDS) \
   X(Timing, "timing", OMNIEXEC_TIMING_FIELDS)                      \
   X(ServoLag, "servo_lag", OMNIEXEC_SERVO_LAG_FIELDS)              \
-  X(Scalar, "scalar", OMNIEXEC_SCALAR_FIELDS)
+  X(Scalar, "scalar", OMNIEXEC_SCALAR_FIELDS)                      \
+  X(AllocationStatus, "allocation_status", OMNIEXEC_ALLOCATION_STATUS_FIELDS)
 
 namespace detail {
 template <int N>

@@ -9,6 +9,7 @@
 # every build, so adding the file needs no manual re-configure).
 file(GLOB OMNIQUAD_ACTUATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/actuators.cpp)
 add_library(omniquad_model STATIC vehicle.cpp contact.cpp plant_interface.cpp allocation.cpp
+  prioritized_allocation.cpp
   ${OMNIQUAD_ACTUATOR_SOURCES})
 # Hidden symbols: each plugin keeps its own copy private (nothing of it is
 # exported from the plugin's shared library).
@@ -26,4 +27,14 @@ if(OMNIEXEC_BUILD_TESTS)
   omniexec_add_test(contact_test SOURCES contact_test.cpp LIBS omniquad_model omniexec_internal LABELS unit)
   # The allocation math itself (allocation.hpp), without a plugin.
   omniexec_add_test(allocation_test SOURCES allocation_test.cpp LIBS omniquad_model LABELS unit)
+  # The prioritised allocation (prioritized_allocation.hpp): limits, an
+  # independent reference, priorities, no allocation in solve().
+  omniexec_add_test(prioritized_allocation_test SOURCES prioritized_allocation_test.cpp
+    LIBS omniquad_model omniexec_alloc_counter LABELS "unit;realtime")
+endif()
+if(OMNIEXEC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  # The cost of one step of each allocation (numbers only: docs/timing.md).
+  add_executable(allocation_bench allocation_bench.cpp)
+  target_link_libraries(allocation_bench PRIVATE omniquad_model benchmark::benchmark)
 endif()
