@@ -109,17 +109,7 @@ class OmniStaticAllocator final : public Task {
   /// Real-time: k_roll, k_pitch, k_yaw in [0, 1]. Only the gains change;
   /// the precomputed matrices do not depend on them.
   bool set_param(std::string_view name, double value) noexcept override {
-    if (!(value >= 0.0 && value <= 1.0)) return false;
-    if (name == "k_roll") {
-      k_[0] = value;
-    } else if (name == "k_pitch") {
-      k_[1] = value;
-    } else if (name == "k_yaw") {
-      k_[2] = value;
-    } else {
-      return false;
-    }
-    return true;
+    return omniquad::set_moment_share(k_, name, value);
   }
 
  private:

@@ -61,6 +61,14 @@ Eigen::MatrixXd rows_of(const Mat64& a, std::initializer_list<int> rows) {
 
 }  // namespace
 
+bool set_moment_share(Eigen::Vector3d& k, std::string_view name, double value) noexcept {
+  if (!(value >= 0.0 && value <= 1.0)) return false;
+  const int axis = name == "k_roll" ? 0 : name == "k_pitch" ? 1 : name == "k_yaw" ? 2 : -1;
+  if (axis < 0) return false;
+  k[axis] = value;
+  return true;
+}
+
 void StaticAllocation::configure(const VehicleParams& vehicle, Mode mode) {
   mode_ = mode;
   vehicle_ = vehicle;

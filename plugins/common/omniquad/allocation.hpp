@@ -39,9 +39,16 @@
 // to_actuators() are real-time (fixed-size, no allocation, noexcept).
 #pragma once
 
+#include <string_view>
+
 #include "omniquad/vehicle.hpp"
 
 namespace omniquad {
+
+/// Real-time: set the moment share named `name` ("k_roll", "k_pitch",
+/// "k_yaw") of k to `value` in [0, 1]; false (k unchanged) for another name
+/// or value. The allocator plugins' set_param().
+bool set_moment_share(Eigen::Vector3d& k, std::string_view name, double value) noexcept;
 
 class StaticAllocation {
  public:
