@@ -16,7 +16,9 @@ TEST(SweepScenario, ServoLagVsKYaw) {
   const auto dir = test::temp_dir("sweep_servo_lag");
   auto r = test::run_cli({"sweep", test::source_path("scenarios/sweeps/servo_lag_vs_k_yaw.yaml"), "--out",
                           dir.string()}, "sweep_scenario");
-  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  // Exit 1: the four lost runs are not ok (each ended at a stop condition).
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("40 runs, 4 not ok"), std::string::npos) << r.out << r.err;
   const auto rows = test::lines(test::read_file(dir / "results.csv"));
   ASSERT_EQ(rows.size(), 41u);
   EXPECT_EQ(rows[0],
@@ -33,7 +35,18 @@ TEST(SweepScenario, ServoLagVsKYaw) {
     ADD_FAILURE() << "no row " << prefix;
     return 0.0;
   };
-  EXPECT_GT(rms("yaw_step,4x,1,"), 1.0);     // rad/s: diverged (spinning)
+  // A lost run ends at its scenario's stop condition: exit 1, not ok, the
+  // condition in the error column.
+  auto stopped = [&](const std::string& prefix, const std::string& condition) {
+    for (const auto& row : rows) {
+      if (row.find(prefix) != 4) continue;
+      EXPECT_NE(row.find(prefix + "1,false,"), std::string::npos) << row;
+      EXPECT_NE(row.find("stop condition '" + condition + "'"), std::string::npos) << row;
+      return;
+    }
+    ADD_FAILURE() << "no row " << prefix;
+  };
+  stopped("yaw_step,4x,1,", "left_the_area");  // diverged (spinning) and flung away
   EXPECT_LT(rms("yaw_step,4x,0.75,"), 0.01);
   EXPECT_LT(rms("yaw_step,4x,0,"), 0.01);
   for (const char* k : {"0", "0.5", "1"}) EXPECT_LT(rms(std::string("yaw_step,nominal,") + k + ","), 0.01) << k;
@@ -42,8 +55,8 @@ TEST(SweepScenario, ServoLagVsKYaw) {
     EXPECT_GT(rms(std::string("hover_wind,nominal,") + k + ","), 0.01) << k;
     EXPECT_LT(rms(std::string("hover_wind,nominal,") + k + ","), 0.05) << k;
   }
-  EXPECT_GT(rms("hover_wind,4x,0,"), 1.0);   // lost: the rotors saturate after the gust
-  EXPECT_GT(rms("hover_wind,4x,0.5,"), 1.0);
+  stopped("hover_wind,4x,0,", "left_the_area");  // lost: the rotors saturate after the gust
+  stopped("hover_wind,4x,0.5,", "flipped");
   EXPECT_LT(rms("hover_wind,4x,1,"), 0.5);   // kept (a slowly decaying oscillation)
 }
 

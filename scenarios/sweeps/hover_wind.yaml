@@ -53,6 +53,14 @@ timeline:
 record:
   rate: 100
 
+stop_if:                    # the run ends there (exit 1) at the first tick one holds
+  - name: flipped
+    when: abs(roll(state_true.q_WB)) > 1.2 || abs(pitch(state_true.q_WB)) > 1.2   # rad
+  - name: hit_the_ground
+    when: ground_clearance.value < 0        # a foot touched the ground (z = 0): a crash in this flight
+  - name: left_the_area
+    when: norm(state_true.p_WB) > 20        # m from the origin
+
 metrics:
   - name: yaw_rate_rms
     # rad/s: RMS of the body yaw rate from 3 s (the wind's onset settled), the gust included
