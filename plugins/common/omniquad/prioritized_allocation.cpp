@@ -76,10 +76,16 @@ PrioritizedAllocation::Vec8 PrioritizedAllocation::minimise(const Mat68& jac, co
   h.diagonal() += r2;
   const Vec8 g = wj.transpose().lazyProduct(wr) + r2.cwiseProduct(x_pref);
 
-  // Primal active set from the preferred step clipped into the box: each
-  // variable free (0) or held at its lower (-1) or upper (+1) bound.
+  // Primal active set, each variable free (0) or held at its lower (-1) or
+  // upper (+1) bound: warm-started from the held set of the previous
+  // linearisation, the other variables at the preferred step clipped into
+  // the box.
   Vec8 x;
   for (int j = 0; j < 8; ++j) {
+    if (held[j] != 0) {
+      x[j] = held[j] < 0 ? lb[j] : ub[j];
+      continue;
+    }
     x[j] = std::clamp(x_pref[j], lb[j], ub[j]);
     held[j] = x[j] <= lb[j] && x_pref[j] < lb[j] ? -1 : (x[j] >= ub[j] && x_pref[j] > ub[j] ? 1 : 0);
   }
