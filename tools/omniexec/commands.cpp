@@ -156,7 +156,7 @@ int run(const RunArgs& args) {
                 scenario.duration);
     const auto order = exec->task_order();
     for (std::size_t i = 0; i < order.size(); ++i) std::printf("%s%s", i ? ", " : "", order[i].c_str());
-    std::printf(")\n");
+    std::printf("%s)\n", order.empty() ? "none" : "");
     std::fflush(stdout);
   }
   exec->run(&g_stop);
