@@ -218,7 +218,15 @@ void PrioritizedAllocation::solve(const Vec6& w_req, const Eigen::Vector3d& k, c
   // Sequential linearisation: solve the linearised problem at u, step, and
   // linearise again where the step ended (the same box): a wide tilt window
   // then converges instead of overshooting from step to step.
+  // Start where the exact objective is lower: at u0, or at the preferred
+  // actuators clipped into the box (inside the tilt window too, so within
+  // what the servos reach). From rest or far from a good point (zero thrust,
+  // where the tilts have no effect yet) the linearisation alone can stall.
   Vec8 u = u0;
+  const Vec8 u_clipped = u_pref.cwiseMax(lo).cwiseMin(hi);
+  if (options_.start_from_preferred && objective(w_req, u_clipped, u_pref) < objective(w_req, u0, u_pref)) {
+    u = u_clipped;
+  }
   std::array<int, 8> held{};
   int it = 0;
   out.converged = false;

@@ -60,6 +60,9 @@ class PrioritizedAllocation {
     double reg_tilt = 1e-2;    ///< R for a tilt step, 1/rad
     int max_iterations = 32;   ///< active-set iterations per linearisation
     int linearizations = 3;    ///< linearise, solve, step, at most this many times per solve
+    /// Start from the preferred actuators clipped into the box when the exact
+    /// objective is lower there than at u0 (a start from rest or far away).
+    bool start_from_preferred = true;
     StaticAllocation::Mode preferred = StaticAllocation::Mode::kDamped;  ///< the static allocation preferred
   };
 

@@ -151,8 +151,9 @@ TEST(PrioritizedAllocation, EveryLimitHoldsForRandomRequestsInAndOutOfTheEnvelop
 // exact to 1e-5) its exact weighted error is no worse than the best of
 // 20000 random actuator settings inside the box.
 TEST(PrioritizedAllocation, NoWorseThanAnIndependentReference) {
-  PrioritizedAllocation::Options one;  // one linearisation: the problem below exactly
+  PrioritizedAllocation::Options one;  // one linearisation at u0: the problem below exactly
   one.linearizations = 1;
+  one.start_from_preferred = false;
   const PrioritizedAllocation a = make(one);
   const VehicleParams& v = a.vehicle();
   const Mat64 av = vertical_matrix(v);
@@ -332,6 +333,27 @@ TEST(PrioritizedAllocation, ZeroThrustAndDownwardRequestsStayFiniteAndSmooth) {
       for (int i = 0; i < kRotors; ++i) EXPECT_GT(std::abs(alpha[i]), std::numbers::pi / 2);
     }
   }
+}
+
+// From rest (no thrust: the tilts have no effect yet) a lateral force with
+// no vertical one, which needs the rotors turned by 1.4 to 1.8 rad: with a
+// window that allows it, made in one period (the start at the preferred
+// actuators); with one period's window, the tilts turn at the servo's rate
+// and the force is made once they are there.
+TEST(PrioritizedAllocation, FromRestALateralForceIsMade) {
+  const PrioritizedAllocation a = make();
+  Vec6 w = Vec6::Zero();
+  w[1] = 5.0;
+  double f[kRotors] = {0, 0, 0, 0};
+  double alpha[kRotors] = {0, 0, 0, 0};
+  const auto r = settle(a, w, f, alpha, 10.0, 1);
+  EXPECT_LT(r.unallocated.norm(), 1e-9);
+  for (int i = 0; i < kRotors; ++i) {
+    f[i] = 0;
+    alpha[i] = 0;
+  }
+  const auto slow = settle(a, w, f, alpha, kPeriod, 400);
+  EXPECT_LT(slow.unallocated.norm(), 1e-6);
 }
 
 TEST(PrioritizedAllocation, SolveAllocatesNothing) {
