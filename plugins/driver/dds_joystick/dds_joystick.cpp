@@ -601,7 +601,10 @@ class DdsJoystick final : public Task {
         const dds_return_t n = dds_get_matched_publications(reader_, hs, 16);
         bool present = false;
         for (dds_return_t i = 0; i < n && i < 16; ++i) present = present || hs[i] == last_writer_;
-        if (!present && n <= 16) release_pairing();
+        if (!present && n <= 16) {
+          release_pairing();
+          gone_writer_ = last_writer_;  // its samples still queued must not pair it again
+        }
       }
     }
     dds_subscription_matched_status_t rm{};
@@ -708,6 +711,10 @@ class DdsJoystick final : public Task {
         // the last accepted sample until it is gone or has been silent for
         // failsafe_timeout (release_pairing()).
         const dds_instance_handle_t w = info[i].publication_handle;
+        if (w == gone_writer_) {  // a writer that is gone: not taken, not paired again
+          unpaired_.fetch_add(1, std::memory_order_relaxed);
+          continue;
+        }
         if (!owner_.load(std::memory_order_relaxed) ||
             (last_writer_ != 0 && w != last_writer_ && arrival - paired_arrival_ns_ <= timeout_ns_)) {
           unpaired(w);
@@ -809,6 +816,7 @@ class DdsJoystick final : public Task {
   std::uint64_t last_seq_ = 0;
   std::uint64_t feedback_seq_ = 0;
   bool was_alive_ = false;
+  dds_instance_handle_t gone_writer_ = 0;          // the paired writer seen gone (its late samples are dropped)
   std::int64_t paired_arrival_ns_ = 0;             // the last accepted sample's arrival (of last_writer_)
   std::vector<dds_pairing::Peer> rivals_seen_;     // other executives on this vehicle id, last view
   std::array<dds_instance_handle_t, 16> others_reported_{};  // second joysticks already reported

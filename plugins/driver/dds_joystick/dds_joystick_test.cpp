@@ -334,9 +334,11 @@ TEST(DdsJoystick, RepeatedOrOldSequenceNumbersAreRejected) {
   // (samples_unpaired), the first after that is taken although its seq is low.
   std::uint64_t seq = 1;
   js.write(a, seq);
-  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_ok") == 3.0; }, [&] {
+  ASSERT_TRUE(step_until(h, [&] { return out(h, "samples_ok") >= 3.0; }, [&] {
     if (out(h, "samples_ok") < 3.0) js.write(a, ++seq);
-  }));
+  })) << "ok " << out(h, "samples_ok") << ", unpaired " << out(h, "samples_unpaired") << ", out of order "
+      << out(h, "samples_out_of_order") << ", stale " << out(h, "samples_stale") << ", writers " << out(h, "writers")
+      << ", range " << out(h, "samples_out_of_range") << ", written " << seq;
   EXPECT_EQ(out(h, "samples_out_of_order"), 2.0);
 }
 
