@@ -99,7 +99,7 @@ add_subdirectory(out_of_tree)
 if(TARGET omniexec_dds)
   omniexec_plugin_test(dds_test SOURCES dds_test.cpp LABELS "dds"
     LIBS omniexec_dds omniexec_dds_types CycloneDDS::ddsc omniexec_alloc_counter
-    PLUGINS ${OMNIEXEC_STACK} finger rc_admittance servo_lag)
+    PLUGINS ${OMNIEXEC_STACK} finger rc_admittance servo_lag omni_prio)
   if(TARGET dds_test)
     add_dependencies(dds_test omniexec-monitor)
   endif()

@@ -96,30 +96,6 @@ Pose to_pose(const geometry_msgs_msg_dds__PoseStamped_& s) {
           {p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w}};
 }
 
-// log.csv as columns by header name (without the unit), rows keyed by tick.
-struct Log {
-  std::map<std::string, std::size_t> col;
-  std::map<std::int64_t, std::vector<double>> rows;
-  double at(std::int64_t tick, const std::string& name) const {
-    return rows.at(tick).at(col.at(name));
-  }
-};
-Log read_log(const std::string& text) {
-  Log log;
-  const auto ls = test::lines(text);
-  std::stringstream hs(ls.at(0));
-  std::string h;
-  for (std::size_t i = 0; std::getline(hs, h, ','); ++i) log.col[h.substr(0, h.find(" ["))] = i;
-  for (std::size_t r = 1; r < ls.size(); ++r) {
-    std::vector<double> v;
-    std::stringstream rs(ls[r]);
-    std::string c;
-    while (std::getline(rs, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
-    log.rows[std::llround(v.at(0) * 1000.0)] = v;  // t [s] at 1 kHz -> tick
-  }
-  return log;
-}
-
 // v_B = R_WB^T v_W, written out independently of core (rotation matrix of
 // q = (w, x, y, z), transposed).
 void to_body(const double q[4], const double v[3], double out[3]) {
@@ -265,7 +241,7 @@ TEST(DdsRos2, ReaderWithItsOwnRosTypesReceivesTheMirrorsOfARun) {
     EXPECT_EQ(durability[name], DDS_DURABILITY_VOLATILE) << name;
   }
 
-  const Log log = read_log(test::read_file(out / "log.csv"));
+  const test::TickLog log = test::read_tick_log(test::read_file(out / "log.csv"));
   ASSERT_EQ(log.rows.size(), 20001u);
   const auto poses = take_all<geometry_msgs_msg_dds__PoseStamped_, Pose>(pose_rd, to_pose);
   const auto refs = take_all<geometry_msgs_msg_dds__PoseStamped_, Pose>(ref_rd, to_pose);

@@ -248,6 +248,58 @@ TEST(DdsBridge, PublishesSticksHapticFeedbackAndServoLag) {
   dds_delete(pp);
 }
 
+// The saturation-aware allocator's unallocated wrench and per-actuator
+// limits as topics: hover_step with omni_prio and k_yaw = 0.5 (the step at
+// 3 s saturates it), both at the log's rate: every sample received equals
+// the log's row of its tick, and the saturation shows.
+TEST(DdsBridge, PublishesTheUnallocatedWrenchAndTheAllocationStatus) {
+  use_loopback();
+  const int dom = kDomain + 10;
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Reader<omniexec_dds_Wrench> un(pp, &omniexec_dds_Wrench_desc, "omniexec/unallocated", false);
+  Reader<omniexec_dds_AllocationStatus> st(pp, &omniexec_dds_AllocationStatus_desc, "omniexec/allocation_status",
+                                           false);
+  const auto out = test::temp_dir("dds_allocation");
+  const auto r = test::run_cli({"run", test::source_path("scenarios/hover_step.yaml"), "--out", out.string(), "-q",
+                                "--no-plots", "--set", "duration=5", "--set", "expect=[]", "--set",
+                                "tasks.allocator.plugin=omni_prio", "--set", "tasks.allocator.params.k_yaw=0.5",
+                                "--set", "dds.domain=" + std::to_string(dom), "--set", "dds.wait_for_readers=1",
+                                "--set",
+                                "dds.topics={unallocated: {signal: unallocated, rate: 100}, "
+                                "allocation_status: {signal: allocation_status, rate: 100}}"},
+                               "dds");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto u = un.take_all();
+  const auto a = st.take_all();
+  std::printf("received: unallocated %zu/501, allocation_status %zu/501\n", u.size(), a.size());
+  ASSERT_GT(u.size(), 501u / 2);
+  ASSERT_GT(a.size(), 501u / 2);
+  expect_header(u, 10, "unallocated");
+  expect_header(a, 10, "allocation_status");
+  const test::TickLog log = test::read_tick_log(test::read_file(out / "log.csv"));
+  bool saturated = false;
+  for (const auto& x : a) {
+    EXPECT_EQ(x.count, 4.0);
+    EXPECT_TRUE(x.saturated == 0.0 || x.saturated == 1.0);
+    saturated = saturated || x.saturated == 1.0;
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_TRUE(std::abs(x.rotor_limit[i]) <= 1.0 && std::abs(x.tilt_limit[i]) <= 2.0);
+    }
+    ASSERT_TRUE(log.rows.count(x.tick)) << x.tick;
+    EXPECT_EQ(x.saturated, log.at(x.tick, "allocation_status.saturated")) << x.tick;
+  }
+  EXPECT_TRUE(saturated);
+  for (const auto& x : u) {
+    EXPECT_EQ(x.frame, 1.0);
+    ASSERT_TRUE(log.rows.count(x.tick)) << x.tick;
+    EXPECT_DOUBLE_EQ(x.f[0], log.at(x.tick, "unallocated.f.x")) << x.tick;
+    EXPECT_DOUBLE_EQ(x.tau[2], log.at(x.tick, "unallocated.tau.z")) << x.tick;
+  }
+  dds_delete(pp);
+}
+
 TEST(DdsBridge, PublishingDoesNotChangeTheLog) {
   use_loopback();
   const auto off = test::temp_dir("dds_log_off");

@@ -18,6 +18,7 @@
 #include <thread>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -145,6 +146,32 @@ inline std::vector<std::string> lines(const std::string& text) {
 }
 
 // Every line of a CSV has as many fields as the header and ends in '\n'.
+/// log.csv as columns by header name (without the unit), rows keyed by tick
+/// (t [s] times the base rate). at() throws std::out_of_range for an unknown
+/// tick or column.
+struct TickLog {
+  std::map<std::string, std::size_t> col;
+  std::map<std::int64_t, std::vector<double>> rows;
+  double at(std::int64_t tick, const std::string& name) const { return rows.at(tick).at(col.at(name)); }
+};
+inline TickLog read_tick_log(const std::string& text, double rate_hz = 1000.0) {
+  TickLog log;
+  const auto ls = lines(text);
+  if (ls.empty()) return log;
+  std::stringstream hs(ls.at(0));
+  std::string h;
+  for (std::size_t i = 0; std::getline(hs, h, ','); ++i) log.col[h.substr(0, h.find(" ["))] = i;
+  for (std::size_t r = 1; r < ls.size(); ++r) {
+    std::vector<double> v;
+    std::stringstream rs(ls[r]);
+    std::string c;
+    // strtod, not stod: the log holds subnormal values (stod throws on them).
+    while (std::getline(rs, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
+    if (!v.empty()) log.rows[std::llround(v.at(0) * rate_hz)] = v;
+  }
+  return log;
+}
+
 inline std::size_t check_csv_complete(const std::string& text) {
   EXPECT_FALSE(text.empty());
   if (text.empty()) return 0;
