@@ -50,12 +50,7 @@ class OmniPrioAllocator final : public Task {
     spec.param_int("max_iterations", 32).range(1, 1000).doc("active-set iterations per step");
     spec.param_string("preferred", "damped").one_of({"damped", "damped_lsq", "pinv"})  // = enum Mode
         .doc("the static allocation (omni_static's modes) preferred within the limits");
-    spec.param_double("k_roll", 0.0).unit("1").range(0.0, 1.0).tunable()
-        .doc("share of the roll moment asked of the lateral forces in the preferred allocation");
-    spec.param_double("k_pitch", 0.0).unit("1").range(0.0, 1.0).tunable()
-        .doc("share of the pitch moment asked of the lateral forces in the preferred allocation");
-    spec.param_double("k_yaw", 1.0).unit("1").range(0.0, 1.0).tunable()
-        .doc("share of the yaw moment made by the tilts in the preferred allocation");
+    omniquad::declare_moment_shares(spec);  // of the preferred static allocation
     omniquad::declare_vehicle_params(spec, kVehicleGroups);
     spec.input<Wrench>("wrench_cmd", "commanded force [N] and torque about the body origin [N m], frame 1 = B");
     spec.input<ActuatorState>("actuator_state",
@@ -77,7 +72,7 @@ class OmniPrioAllocator final : public Task {
     o.max_iterations = static_cast<int>(params.get_int("max_iterations"));
     o.preferred = static_cast<Mode>(params.get_choice("preferred"));
     allocation_.configure(omniquad::read_vehicle_params(params, kVehicleGroups), o);  // refuses a weight <= 0
-    k_ << params.get_double("k_roll"), params.get_double("k_pitch"), params.get_double("k_yaw");
+    k_ = omniquad::read_moment_shares(params);
     const double h = params.get_double("tilt_horizon");
     const auto& servo = allocation_.vehicle().servo;
     const double period = 1.0 / ctx.rate_hz;
@@ -94,12 +89,8 @@ class OmniPrioAllocator final : public Task {
     unreachable_count_ = 0;
     last_good_ = ActuatorCommand{};
     last_good_.count = kRotors;
-    const auto& v = allocation_.vehicle();
-    for (int i = 0; i < kRotors; ++i) {
-      last_good_.omega[i] = v.rotor.omega_min;
-      last_good_.alpha[i] = std::clamp(0.0, v.servo.alpha_min, v.servo.alpha_max);
-      thrust_[i] = v.rotor.thrust(v.rotor.omega_min);
-    }
+    allocation_.preferred().rest_command(last_good_.omega, last_good_.alpha);
+    for (int i = 0; i < kRotors; ++i) thrust_[i] = allocation_.vehicle().rotor.thrust(last_good_.omega[i]);
     *out_ = last_good_;
     *unallocated_ = Wrench{};
     unallocated_->frame = kWrenchInBody;

@@ -39,14 +39,7 @@ class OmniStaticAllocator final : public Task {
     spec.param_string("mode", "damped").one_of({"damped", "damped_lsq", "pinv"})  // = enum Mode
         .doc("damped: eq. 4 moment sharing with exact forces; damped_lsq: eq. 4 as the plain "
              "least-squares formula; pinv: joint 6x8 pseudo-inverse, k-free");
-    spec.param_double("k_roll", 0.0).unit("1").range(0.0, 1.0).tunable()
-        .doc("share of the roll moment asked of the lateral forces (no effect in damped, see "
-             "README: rank)");
-    spec.param_double("k_pitch", 0.0).unit("1").range(0.0, 1.0).tunable()
-        .doc("share of the pitch moment asked of the lateral forces (no effect in damped)");
-    spec.param_double("k_yaw", 1.0).unit("1").range(0.0, 1.0).tunable()
-        .doc("share of the yaw moment made by the lateral forces (tilts); 1 - k_yaw by the "
-             "rotors' drag differential");
+    omniquad::declare_moment_shares(spec);
     omniquad::declare_vehicle_params(spec, kVehicleGroups);
     spec.input<Wrench>("wrench_cmd",
                        "commanded force [N] and torque about the body origin [N m], frame 1 = B");
@@ -58,7 +51,7 @@ class OmniStaticAllocator final : public Task {
   /// Non-real-time. Throws ConfigError with the offending values.
   void configure(const Params& params, const Ports& ports, const ConfigContext&) override {
     // Each value meets its declaration (mode one of three, each k in [0, 1]).
-    k_ << params.get_double("k_roll"), params.get_double("k_pitch"), params.get_double("k_yaw");
+    k_ = omniquad::read_moment_shares(params);
     allocation_.configure(omniquad::read_vehicle_params(params, kVehicleGroups),
                           static_cast<Mode>(params.get_choice("mode")));
     in_ = &ports.input<Wrench>("wrench_cmd");
@@ -72,11 +65,7 @@ class OmniStaticAllocator final : public Task {
     rejected_inputs_ = 0;
     last_good_ = ActuatorCommand{};
     last_good_.count = kRotors;
-    bool unused = false;
-    for (int i = 0; i < kRotors; ++i) {
-      last_good_.omega[i] = allocation_.vehicle().rotor.omega_min;
-      last_good_.alpha[i] = allocation_.wrap_or_clip(0.0, unused);
-    }
+    allocation_.rest_command(last_good_.omega, last_good_.alpha);
     *out_ = last_good_;
   }
 

@@ -3,6 +3,7 @@
 
 #include <Eigen/SVD>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -60,6 +61,21 @@ Eigen::MatrixXd rows_of(const Mat64& a, std::initializer_list<int> rows) {
 }
 
 }  // namespace
+
+void declare_moment_shares(omniexec::PluginSpec& spec) {
+  spec.param_double("k_roll", 0.0).unit("1").range(0.0, 1.0).tunable()
+      .doc("share of the roll moment asked of the lateral forces (no effect in the damped mode: "
+           "omni_static README, rank)");
+  spec.param_double("k_pitch", 0.0).unit("1").range(0.0, 1.0).tunable()
+      .doc("share of the pitch moment asked of the lateral forces (no effect in the damped mode)");
+  spec.param_double("k_yaw", 1.0).unit("1").range(0.0, 1.0).tunable()
+      .doc("share of the yaw moment made by the lateral forces (tilts); 1 - k_yaw by the "
+           "rotors' drag differential");
+}
+
+Eigen::Vector3d read_moment_shares(const omniexec::Params& params) {
+  return {params.get_double("k_roll"), params.get_double("k_pitch"), params.get_double("k_yaw")};
+}
 
 bool set_moment_share(Eigen::Vector3d& k, std::string_view name, double value) noexcept {
   if (!(value >= 0.0 && value <= 1.0)) return false;
@@ -159,6 +175,14 @@ bool StaticAllocation::to_actuators(const Vec4& f_v, const Vec4& f_l, const doub
     alpha_out[i] = alpha;
   }
   return saturated;
+}
+
+void StaticAllocation::rest_command(double* omega, double* alpha) const noexcept {
+  bool unused = false;
+  for (int i = 0; i < kRotors; ++i) {
+    omega[i] = vehicle_.rotor.omega_min;
+    alpha[i] = wrap_or_clip(0.0, unused);
+  }
 }
 
 double StaticAllocation::wrap_or_clip(double alpha, bool& saturated) const noexcept {

@@ -45,6 +45,11 @@
 
 namespace omniquad {
 
+/// Non-real-time: declare the moment shares k_roll, k_pitch, k_yaw (unit 1,
+/// [0, 1], tunable; defaults 0, 0, 1) of the allocator plugins, and read them.
+void declare_moment_shares(omniexec::PluginSpec& spec);
+Eigen::Vector3d read_moment_shares(const omniexec::Params& params);
+
 /// Real-time: set the moment share named `name` ("k_roll", "k_pitch",
 /// "k_yaw") of k to `value` in [0, 1]; false (k unchanged) for another name
 /// or value. The allocator plugins' set_param().
@@ -73,6 +78,10 @@ class StaticAllocation {
   /// Real-time: alpha when it is in the servo range, else alpha +- 2 pi when
   /// that is, else the nearer limit (angular distance), flagging `saturated`.
   double wrap_or_clip(double alpha, bool& saturated) const noexcept;
+
+  /// The command before any good input: rotors at omega_min, tilts at 0 (or
+  /// where wrap_or_clip puts 0). No thrust, not hover.
+  void rest_command(double* omega, double* alpha) const noexcept;
 
   Mode mode() const noexcept { return mode_; }
   const VehicleParams& vehicle() const noexcept { return vehicle_; }
