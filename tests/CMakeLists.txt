@@ -99,7 +99,7 @@ add_subdirectory(out_of_tree)
 if(TARGET omniexec_dds)
   omniexec_plugin_test(dds_test SOURCES dds_test.cpp LABELS "dds"
     LIBS omniexec_dds omniexec_dds_types CycloneDDS::ddsc omniexec_alloc_counter
-    PLUGINS ${OMNIEXEC_STACK} finger rc_admittance servo_lag omni_prio)
+    PLUGINS ${OMNIEXEC_STACK} finger rc_admittance servo_lag omni_prio failsafe)
   if(TARGET dds_test)
     add_dependencies(dds_test omniexec-monitor)
   endif()
@@ -137,6 +137,12 @@ endif()
 # non-finite values, FIFOs, planted plugins.
 omniexec_plugin_test(faults_test SOURCES faults_test.cpp LABELS "cli;faults"
   PLUGINS ${OMNIEXEC_STACK} finger rc_admittance pid msd servo_lag)
+# Supervisors: contained faults, events (watchdog test plugin), the failsafe scenarios.
+omniexec_plugin_test(supervisor_test SOURCES supervisor_test.cpp LABELS "scenario;cli"
+  PLUGINS ${OMNIEXEC_STACK} failsafe rc_admittance OPTIONAL_PLUGINS simbody)
+if(TARGET omniexec_plugin_simbody AND TARGET supervisor_test)
+  target_compile_definitions(supervisor_test PRIVATE OMNIEXEC_HAVE_SIMBODY=1)
+endif()
 # The shipped scenarios' outputs against tests/golden/shipped.sha256 (tools/golden).
 omniexec_plugin_test(golden_test SOURCES golden_test.cpp LABELS "scenario;golden"
   PLUGINS ${OMNIEXEC_STACK} finger rc_admittance pid msd servo_lag OPTIONAL_PLUGINS simbody)

@@ -25,6 +25,7 @@
 #include "executive.hpp"
 #include "omniexec_signals.h"
 #include "support.hpp"
+#include "support/dds_event_reader.hpp"
 #include "support/dds_isolation.hpp"
 #include "support/dds_sockets.hpp"
 
@@ -252,6 +253,57 @@ TEST(DdsBridge, PublishesSticksHapticFeedbackAndServoLag) {
 // limits as topics: hover_step with omni_prio and k_yaw = 0.5 (the step at
 // 3 s saturates it), both at the log's rate: every sample received equals
 // the log's row of its tick, and the saturation shows.
+TEST(DdsBridge, PublishesTheSupervisorsTransitionsAsRunEventsAndItsStatus) {
+  // failsafe_link_loss: three mode changes, each a kEventTask on
+  // omniexec/events (reliable) with its strings, between the start and
+  // the stop events; supervisor_status as a topic, equal to the log.
+  use_loopback();
+  const int dom = kDomain + 14;
+  const dds_entity_t pp = dds_create_participant(dom, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  Reader<omniexec_dds_SupervisorStatus> st(pp, &omniexec_dds_SupervisorStatus_desc, "omniexec/supervisor_status",
+                                           false);
+  test::DdsEventReader events(dom);
+  const auto out = test::temp_dir("dds_supervisor");
+  const auto r = test::run_cli({"run", test::source_path("scenarios/failsafe_link_loss.yaml"), "--out", out.string(),
+                                "-q", "--no-plots", "--set", "dds.domain=" + std::to_string(dom), "--set",
+                                "dds.wait_for_readers=1", "--set",
+                                "dds.topics={supervisor_status: {signal: supervisor_status, rate: 100}}"},
+                               "dds");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::vector<omniexec_dds_RunEvent> ev;
+  for (int i = 0; i < 100 && (ev.empty() || ev.back().kind != omniexec_dds_kEventStop); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    events.take(ev);
+  }
+  ASSERT_EQ(ev.size(), 5u);
+  EXPECT_EQ(ev[0].kind, omniexec_dds_kEventStart);
+  const char* what[] = {"mode free -> hold", "mode hold -> land", "mode land -> disarm"};
+  const char* why[] = {"link_lost", "hold_timeout", "touchdown"};
+  for (int i = 0; i < 3; ++i) {
+    const auto& e = ev[static_cast<std::size_t>(1 + i)];
+    EXPECT_EQ(e.kind, omniexec_dds_kEventTask);
+    EXPECT_STREQ(e.source, "supervisor");
+    EXPECT_STREQ(e.what, what[i]);
+    EXPECT_STREQ(e.reason, why[i]);
+    EXPECT_EQ(e.status, 2 + i);  // the new mode: hold, land, disarm
+  }
+  EXPECT_EQ(ev[1].tick, 6049);
+  EXPECT_DOUBLE_EQ(ev[1].value, 0.05);
+  EXPECT_EQ(ev[4].kind, omniexec_dds_kEventStop);
+  const auto s = st.take_all();
+  std::printf("received: supervisor_status %zu/1601\n", s.size());
+  ASSERT_GT(s.size(), 1601u / 2);
+  expect_header(s, 10, "supervisor_status");
+  const test::TickLog log = test::read_tick_log(test::read_file(out / "log.csv"));
+  for (const auto& x : s) {
+    ASSERT_TRUE(log.rows.count(x.tick)) << x.tick;
+    EXPECT_EQ(x.mode, log.at(x.tick, "supervisor_status.mode")) << x.tick;
+    EXPECT_EQ(x.transitions, log.at(x.tick, "supervisor_status.transitions")) << x.tick;
+  }
+  dds_delete(pp);
+}
+
 TEST(DdsBridge, PublishesTheUnallocatedWrenchAndTheAllocationStatus) {
   use_loopback();
   const int dom = kDomain + 10;

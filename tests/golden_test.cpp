@@ -44,6 +44,8 @@ const std::vector<GoldenRun>& golden_runs() {
       {"wall_push", "scenarios/wall_push.yaml", {}},
       {"single_axis", "scenarios/single_axis.yaml", {}},
       {"takeoff_land", "scenarios/takeoff_land.yaml", {}},
+      {"failsafe_link_loss", "scenarios/failsafe_link_loss.yaml", {}},
+      {"failsafe_contact", "scenarios/failsafe_contact.yaml", {}},
       {"hover_step_simbody", "scenarios/hover_step.yaml", {"--set", "plant.plugin=simbody", "--set", "duration=6"}},
       {"wall_push_simbody", "scenarios/wall_push.yaml", {"--set", "plant.plugin=simbody", "--set", "duration=8"}},
   };

@@ -106,10 +106,10 @@ TEST(Loader, FindAllListsEveryCandidateOnce) {
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(std::filesystem::path(f).filename().string());
   EXPECT_EQ(names, (std::vector<std::string>{
-                       "omniexec_plugin_bad_abi.so", "omniexec_plugin_burn.so", "omniexec_plugin_integrator.so",
-                       "omniexec_plugin_no_entry.so", "omniexec_plugin_not_a_library.so",
-                       "omniexec_plugin_planted.so", "omniexec_plugin_relay.so", "omniexec_plugin_source.so",
-                       "omniexec_plugin_wrong_name.so"}));
+                       "omniexec_plugin_bad_abi.so", "omniexec_plugin_broken_controller.so",
+                       "omniexec_plugin_burn.so", "omniexec_plugin_integrator.so", "omniexec_plugin_no_entry.so",
+                       "omniexec_plugin_not_a_library.so", "omniexec_plugin_planted.so", "omniexec_plugin_relay.so",
+                       "omniexec_plugin_source.so", "omniexec_plugin_watchdog.so", "omniexec_plugin_wrong_name.so"}));
 }
 
 }  // namespace

@@ -45,6 +45,7 @@ static_assert(kLayoutMatches<omniexec_dds_ActuatorState, ActuatorState>);
 static_assert(sizeof(omniexec_dds_Timing) == 5 * sizeof(double));
 static_assert(kLayoutMatches<omniexec_dds_ServoLag, ServoLag>);
 static_assert(kLayoutMatches<omniexec_dds_AllocationStatus, AllocationStatus>);
+static_assert(kLayoutMatches<omniexec_dds_SupervisorStatus, SupervisorStatus>);
 // Sticks and HapticFeedback: header, the signal verbatim, then seq and
 // stamp_ns (filled by the writer thread).
 template <class Sample, class Signal>
@@ -69,6 +70,7 @@ const dds_topic_descriptor_t* descriptor_for(SignalType type) {
     case SignalType::HapticFeedback: return &omniexec_dds_HapticFeedback_desc;
     case SignalType::ServoLag: return &omniexec_dds_ServoLag_desc;
     case SignalType::AllocationStatus: return &omniexec_dds_AllocationStatus_desc;
+    case SignalType::SupervisorStatus: return &omniexec_dds_SupervisorStatus_desc;
     default: return nullptr;
   }
 }
@@ -640,6 +642,26 @@ void DdsBridge::publish_event(EventKind kind, std::int64_t tick, double t, std::
                          static_cast<double>(monotonic_ns()), static_cast<double>(status)};
   if (impl_->events.ring->push(row)) impl_->events.pushed.fetch_add(1, std::memory_order_relaxed);
   else impl_->events.dropped.fetch_add(1, std::memory_order_relaxed);
+}
+
+void DdsBridge::publish_task_event(const EventText& e) noexcept {
+  omniexec_dds_RunEvent ev{};
+  ev.kind = omniexec_dds_kEventTask;
+  ev.tick = e.tick;
+  ev.t = e.t;
+  ev.wall_ns = monotonic_ns();
+  ev.status = e.code;
+  auto copy = [](char* to, std::size_t size, const std::string& from) {
+    const std::size_t n = std::min(size - 1, from.size());
+    std::memcpy(to, from.data(), n);
+    to[n] = '\0';
+  };
+  copy(ev.source, sizeof ev.source, e.source);
+  copy(ev.what, sizeof ev.what, e.kind + " " + e.from + " -> " + e.to);
+  copy(ev.reason, sizeof ev.reason, e.reason);
+  ev.value = e.value;
+  if (dds_write(impl_->events.writer, &ev) < 0) impl_->events.errors.fetch_add(1, std::memory_order_relaxed);
+  else impl_->events.written.fetch_add(1, std::memory_order_relaxed);
 }
 
 bool DdsBridge::wait_for_readers(int readers, double timeout_s) const {

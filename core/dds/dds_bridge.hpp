@@ -66,6 +66,9 @@ class DdsBridge final : public TickObserver {
 
   /// Queue a run event (reliable, transient-local). Not on the tick.
   void publish_event(EventKind kind, std::int64_t tick, double t, std::int32_t status) noexcept;
+  /// Write a task's event (kind kEventTask; strings cut to the IDL bounds).
+  /// Not on the tick: e.g. from ExecutiveOptions::on_event.
+  void publish_task_event(const EventText& event) noexcept;
 
   /// Wait until every topic's writer has at least `readers` matched readers,
   /// or `timeout_s` passes; true when matched. For tests and tools.

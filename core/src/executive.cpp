@@ -2,11 +2,20 @@
 #include "executive.hpp"
 
 #include <algorithm>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <thread>
+
+#include "event_log.hpp"
 
 #include "log_layout.hpp"
 #include "measurements.hpp"
@@ -53,6 +62,26 @@ struct Executive::Impl {
   const Instance* fault_source = nullptr;
   int stop_index = -1;  // kStop: the stop condition that held
   std::int64_t wall_start_ns = 0, wall_end_ns = 0;
+  // Events (event_log.hpp): recorded on the tick, written to events.csv and
+  // handed to options.on_event off the tick (the virtual-time run loop
+  // between ticks; with a paced clock a thread of its own), in order.
+  std::unique_ptr<EventLog> events;
+  std::mutex events_mutex;           // the consumer side
+  std::size_t events_flushed = 0;
+  int events_fd = -1;
+  std::string events_path, events_error;
+  std::thread events_thread;
+  std::atomic<bool> events_thread_stop{false};
+  // Supervisors (category "supervisor"): other tasks' non-finite outputs are
+  // contained and handed to them instead of failing the run.
+  std::vector<Instance*> supervisors;
+  std::int64_t contained_steps = 0;  // task steps whose outputs were set back
+  std::int64_t contained_first_tick = -1;
+  std::string contained_first;       // "task controller (plugin x) wrote s.f.x = nan" (finish())
+  const Instance* contained_source = nullptr;
+  std::int64_t contained_index = -1;
+  double contained_value = 0;
+  std::function<void(const EventText&)> on_event;
   TickObserver* observer = nullptr;  // not owned
   std::int64_t last_tick_ns = 0;     // compute time of the previous tick
   std::int64_t last_wakeup_ns = 0;   // paced clocks: wake-up latency of this tick
@@ -72,7 +101,63 @@ struct Executive::Impl {
   }
   /// The error text of `failure` (non-real-time).
   std::string failure_text() const;
+  /// Real-time: a task's outputs were not finite and a supervisor runs:
+  /// put back the last good ones, record the event, tell the supervisors.
+  void contain(Instance& inst, std::int64_t k) noexcept;
+  /// Non-real-time: write the events published since the last call.
+  void flush_events();
 };
+
+void Executive::Impl::contain(Instance& inst, std::int64_t k) noexcept {
+  double* bus = graph->bus();
+  const std::int64_t index = inst.outputs_guard.first_bad(bus);
+  const double value = index >= 0 ? bus[index] : 0.0;
+  const SignalSlot* slot = graph->slot_at(index);
+  const char* signal = slot != nullptr ? slot->name.c_str() : "";
+  inst.restore_outputs(bus);
+  ++contained_steps;
+  if (contained_first_tick < 0) {
+    contained_first_tick = k;
+    contained_source = &inst;
+    contained_index = index;
+    contained_value = value;
+  }
+  if (!inst.faulty) {  // one event per run of faulty steps (and one when it ends)
+    inst.faulty = true;
+    Event e;
+    e.kind = "output";
+    e.from = "finite";
+    e.to = "non_finite";
+    e.reason = signal;
+    e.value = value;
+    inst.events->emit(e);
+  }
+  const Fault f{inst.config.instance.c_str(), signal, value, k};
+  for (Instance* s : supervisors) s->task->fault(f);
+}
+
+void Executive::Impl::flush_events() {
+  std::lock_guard<std::mutex> lock(events_mutex);
+  const std::size_t n = events->published();
+  for (; events_flushed < n; ++events_flushed) {
+    const EventText e = events->text(events_flushed);
+    if (events_fd >= 0 && events_error.empty()) {
+      const std::string line = EventLog::csv_line(e);
+      std::size_t done = 0;
+      while (done < line.size()) {
+        const ssize_t w = ::write(events_fd, line.data() + done, line.size() - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+          events_error = events_path + ": " + std::strerror(w < 0 ? errno : ENOSPC) +
+                         " (the event log could not be written)";
+          break;
+        }
+        done += static_cast<std::size_t>(w);
+      }
+    }
+    if (on_event) on_event(e);
+  }
+}
 
 std::string Executive::Impl::failure_text() const {
   const std::string at = "at t = " + format_double(static_cast<double>(fault_tick) / scenario.rate_hz) + " s";
@@ -120,7 +205,19 @@ Executive::Executive(Scenario scenario, PluginLoader& loader, ExecutiveOptions o
   m.graph = std::make_unique<SignalGraph>(s, loader, options.check_finite);
   m.measurements = std::make_unique<Measurements>(s, *m.graph, &m.t);
   m.log = std::make_unique<LogLayout>(s, *m.graph);
-  m.graph->configure(loader);
+  m.events = std::make_unique<EventLog>(kEventCapacity, &m.tick, &m.t);
+  m.graph->configure(loader, m.events.get());
+  for (const auto& t : m.graph->tasks()) {
+    t->events = m.events->sink_for(t->config.instance);
+    if (t->supervisor) m.supervisors.push_back(t.get());
+  }
+  if (!m.supervisors.empty()) {
+    for (const auto& t : m.graph->tasks()) {
+      std::size_t n = 0;
+      for (const auto& r : t->output_ranges) n += r.n;
+      t->last_good.assign(n, 0.0);
+    }
+  }
   m.timeline = std::make_unique<Timeline>(s, *m.graph);
 }
 
@@ -147,6 +244,11 @@ std::int64_t Executive::current_tick() const { return impl_->tick; }
 std::int64_t Executive::total_ticks() const { return impl_->n_ticks + 1; }
 
 void Executive::set_tick_observer(TickObserver* observer) noexcept { impl_->observer = observer; }
+
+void Executive::set_event_handler(std::function<void(const EventText&)> handler) {
+  std::lock_guard<std::mutex> lock(impl_->events_mutex);
+  impl_->on_event = std::move(handler);
+}
 
 bool Executive::signal_type(const std::string& name, SignalType& type) const {
   const SignalSlot* s = impl_->graph->find(name);
@@ -205,10 +307,24 @@ void Executive::start(const std::string& log_path) {
     activating->config.src.fail("plugin " + activating->config.plugin + " refused to activate: " + e.what());
   }
   g.copy_delayed();
+  if (!m.supervisors.empty()) {
+    for (const auto& t : g.tasks()) t->save_outputs(g.bus());
+  }
   if (!log_path.empty() && m.scenario.record.enabled) {
     try {
       m.recorder = std::make_unique<Recorder>(log_path, m.log->columns(), 1 << 14);
+      // events.csv beside the log: written as events come, whole lines.
+      m.events_path = (std::filesystem::path(log_path).parent_path() / "events.csv").string();
+      m.events_fd = ::open(m.events_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      const char* header = EventLog::csv_header();
+      if (m.events_fd < 0 || ::write(m.events_fd, header, std::strlen(header)) !=
+                                 static_cast<ssize_t>(std::strlen(header))) {
+        throw std::runtime_error(m.events_path + ": " + std::strerror(errno) + " (cannot write the event log)");
+      }
     } catch (...) {
+      if (m.events_fd >= 0) ::close(m.events_fd);
+      m.events_fd = -1;
+      if (m.recorder) m.recorder->close();
       g.deactivate_all();
       throw;
     }
@@ -222,6 +338,15 @@ void Executive::start(const std::string& log_path) {
       if (m.recorder) m.recorder->close();
       throw ScenarioError(m.scenario.file + ": require_realtime is true but the system refused:" + why);
     }
+  }
+  if (m.clock->paced()) {
+    // Events leave the process off the tick thread, at most 20 ms late.
+    m.events_thread = std::thread([&m] {
+      while (!m.events_thread_stop.load(std::memory_order_acquire)) {
+        m.flush_events();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
   }
   m.started = true;
   m.wall_start_ns = monotonic_ns();
@@ -255,9 +380,26 @@ bool Executive::tick() noexcept {
     if (k % inst.divisor != 0) continue;
     inst.task->step(StepContext{k, m.t, inst.dt});
     // A non-finite output fails the run at this tick: the rest of the tick
-    // (its log row included) still runs, the plant does not advance.
-    if (!inst.outputs_guard.ok(g.bus()) && m.failure == Impl::Failure::kNone) {
-      m.note_nonfinite(Impl::Failure::kNonFiniteTask, inst, k);
+    // (its log row included) still runs, the plant does not advance. With a
+    // supervisor, another task's non-finite output is contained instead:
+    // its last good outputs are put back and the supervisors are told.
+    if (!inst.outputs_guard.ok(g.bus())) {
+      if (!m.supervisors.empty() && !inst.supervisor) {
+        m.contain(inst, k);
+      } else if (m.failure == Impl::Failure::kNone) {
+        m.note_nonfinite(Impl::Failure::kNonFiniteTask, inst, k);
+      }
+    } else if (!m.supervisors.empty()) {
+      inst.save_outputs(g.bus());
+      if (inst.faulty) {
+        inst.faulty = false;
+        Event e;
+        e.kind = "output";
+        e.from = "non_finite";
+        e.to = "finite";
+        e.value = std::numeric_limits<double>::quiet_NaN();
+        inst.events->emit(e);
+      }
     }
     const std::int64_t t_now = monotonic_ns();
     inst.timing.record(t_now - t_prev);
@@ -349,7 +491,9 @@ void Executive::run(const std::atomic<int>* stop) {
       while (m.observer != nullptr && m.observer->backlogged() && !stop_requested()) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
-      if (m.interrupted || !tick()) break;
+      const bool more = !m.interrupted && tick();
+      if (m.events->published() != m.events_flushed) m.flush_events();
+      if (!more) break;
       continue;
     }
     m.last_wakeup_ns = m.clock->wait_release();
@@ -392,6 +536,18 @@ RunSummary Executive::finish() {
   if (!m.finished) {
     m.wall_end_ns = monotonic_ns();
     if (m.failed) m.error = m.failure_text();
+    if (m.events_thread.joinable()) {
+      m.events_thread_stop.store(true, std::memory_order_release);
+      m.events_thread.join();
+    }
+    m.flush_events();  // before deactivate: the plugins' strings are still loaded
+    if (m.events_fd >= 0) {
+      if (::close(m.events_fd) != 0 && m.events_error.empty()) {
+        m.events_error = m.events_path + ": " + std::strerror(errno) + " (the event log could not be written)";
+      }
+      m.events_fd = -1;
+    }
+    if (m.error.empty()) m.error = m.events_error;
     g.deactivate_all();
     if (m.recorder && !m.recorder->close() && m.error.empty()) m.error = m.recorder->error();
     m.finished = true;
@@ -417,6 +573,16 @@ RunSummary Executive::finish() {
   r.tick_heap_allocations = m.tick_heap_allocations;
   r.tick_scratch_allocations = m.tick_scratch_allocations;
   r.param_events_refused = m.timeline->param_refused();
+  for (std::size_t i = 0; i < m.events->published(); ++i) r.events.push_back(m.events->text(i));
+  r.events_dropped = m.events->dropped();
+  r.events_path = m.events_path;
+  r.supervised = !m.supervisors.empty();
+  r.contained_faults = m.contained_steps;
+  if (m.contained_source != nullptr) {
+    r.first_contained_fault = m.contained_source->describe() + " wrote " + g.bus_name(m.contained_index) + " = " +
+                              format_double(m.contained_value) + " at t = " +
+                              format_double(static_cast<double>(m.contained_first_tick) / m.scenario.rate_hz) + " s";
+  }
   if (m.failure == Impl::Failure::kStop) {
     const StopCondition& c = m.scenario.stop_if[static_cast<std::size_t>(m.stop_index)];
     const auto [subject, value] = m.measurements->stop_subject(m.stop_index);
@@ -425,6 +591,23 @@ RunSummary Executive::finish() {
   }
   const bool complete = !m.failed && !m.interrupted && m.error.empty();
   r.expectations = m.measurements->expectations(complete, m.tick, g, m.timing);
+  if (r.supervised && !m.scenario.expect_faults) {
+    // A fault the supervisor contained is still a fault: a scenario that
+    // does not expect one (expect_faults) fails on it.
+    ExpectationResult e;
+    e.config.name = "no_contained_faults";
+    e.config.metric = "task steps with a non-finite output (contained by the supervisor)";
+    e.config.stat = Stat::kCount;
+    e.config.bound = ExpectationConfig::Bound::kBelow;
+    e.config.limit = 0.5;
+    e.config.src.where = "the scenario has a supervisor and no expect_faults: true";
+    e.config.t1 = m.scenario.duration;
+    e.measured = static_cast<double>(m.contained_steps);
+    e.samples = m.tick;
+    if (!r.first_contained_fault.empty()) e.config.metric += "; first: " + r.first_contained_fault;
+    e.pass = m.contained_steps == 0;
+    r.expectations.push_back(e);
+  }
   r.metrics = m.measurements->metrics(complete, m.tick, g, m.timing);
   r.ok = complete && std::all_of(r.expectations.begin(), r.expectations.end(),
                                  [](const ExpectationResult& e) { return e.pass; });

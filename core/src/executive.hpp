@@ -20,11 +20,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "clock.hpp"
+#include "event_log.hpp"
 #include "loader.hpp"
 #include "scenario.hpp"
 #include "summary.hpp"
@@ -70,6 +72,9 @@ struct ExecutiveOptions {
   bool check_finite = true;
 };
 
+/// Events kept per run (EventLog); further ones are counted as dropped.
+inline constexpr std::size_t kEventCapacity = 4096;
+
 class Executive {
  public:
   /// Build and configure everything; throws ScenarioError (bad scenario,
@@ -104,6 +109,14 @@ class Executive {
   /// Install (or with nullptr remove) the tick observer; not while ticking.
   /// The observer is not owned and must outlive the ticks it observes.
   void set_tick_observer(TickObserver* observer) noexcept;
+  /// Install the handler of events (plugin.hpp, Event: tasks' and the
+  /// executive's own, a contained fault); before start(). It is called in
+  /// order, off the tick: between ticks in simulated time, from an event
+  /// thread with a paced clock (at most ~20 ms late), at finish() for the
+  /// rest. E.g. the CLI prints them on stderr in real-time runs and
+  /// publishes them on DDS. Every event is also in events.csv beside the log
+  /// and in RunSummary::events.
+  void set_event_handler(std::function<void(const EventText&)> handler);
   /// Type of a (non-internal) signal; false when unknown.
   bool signal_type(const std::string& name, SignalType& type) const;
   /// Base rate, Hz.

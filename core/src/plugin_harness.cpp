@@ -11,7 +11,25 @@
 
 namespace omniexec {
 
+namespace {
+class HarnessSink final : public EventSink {
+ public:
+  HarnessSink(const std::int64_t* tick, double base_rate) : tick_(tick), base_rate_(base_rate) { events.reserve(4096); }
+  bool emit(const Event& e) noexcept override {
+    if (events.size() >= events.capacity()) return false;
+    events.push_back({*tick_, static_cast<double>(*tick_) / base_rate_, e});
+    return true;
+  }
+  std::vector<HarnessEvent> events;
+
+ private:
+  const std::int64_t* tick_;
+  double base_rate_;
+};
+}  // namespace
+
 struct PluginHarness::Impl {
+  std::unique_ptr<HarnessSink> sink;
   PluginLoader loader;
   std::shared_ptr<LoadedPlugin> lib;
   std::unique_ptr<Task> task;
@@ -72,7 +90,15 @@ PluginHarness::PluginHarness(std::string plugin, std::string params_yaml, Harnes
   m.ctx.seed = m.options.seed;
   m.ctx.vehicle_file = m.options.vehicle_file;
   m.ctx.initial_state = &m.options.initial_state;
+  m.sink = std::make_unique<HarnessSink>(&m.tick, m.options.base_rate_hz);
+  m.ctx.events = m.sink.get();
 }
+
+void PluginHarness::fault(const char* task, const char* signal, double value) {
+  if (impl_->task) impl_->task->fault(Fault{task, signal, value, impl_->tick});
+}
+
+const std::vector<HarnessEvent>& PluginHarness::events() const { return impl_->sink->events; }
 
 PluginHarness::~PluginHarness() {
   if (impl_->task) impl_->task->deactivate();

@@ -310,6 +310,7 @@ void read_header(const ConfigNode& r, Scenario& s) {
     else r["clock"].fail("unknown clock '" + c + "' (use sim, realtime or scaled)");
   }
   if (r["require_realtime"].present()) s.require_realtime = read_bool(r["require_realtime"]);
+  if (r["expect_faults"].present()) s.expect_faults = read_bool(r["expect_faults"]);
   const double ticks = s.duration * s.rate_hz;
   // Tick indices are int64 and times t_k = k / rate are computed in double:
   // a run has at least one period and at most 2^53 (exact in a double).
@@ -898,7 +899,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   Scenario s;
   s.file = path;
   const ConfigNode r = load_config_with_overrides(path, "scenario", overrides);
-  check_keys(r, {"name", "description", "duration", "seed", "rate", "clock", "require_realtime", "realtime",
+  check_keys(r, {"name", "description", "duration", "seed", "rate", "clock", "require_realtime", "expect_faults", "realtime",
                  "vehicle", "derived", "tables", "plots", "initial_state", "plant", "signals", "tasks",
                  "timeline", "record", "expect", "metrics", "dds", "stop_if"});
   read_header(r, s);

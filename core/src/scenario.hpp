@@ -215,6 +215,10 @@ struct Scenario {
   double rate_hz = 1000;
   ClockKind clock = ClockKind::kSim;
   bool require_realtime = false;
+  /// A supervisor task is expected to see non-finite outputs of other tasks
+  /// (a failsafe scenario): without it, one contained fault fails the run's
+  /// automatic expectation `no_contained_faults`.
+  bool expect_faults = false;
   RealtimeConfig realtime;
   std::string vehicle_file;  ///< resolved path or ""
   ConfigNode vehicle;        ///< the vehicle file (null when none); its messages say what chose it

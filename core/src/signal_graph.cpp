@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "event_log.hpp"
 #include "omniexec/format.hpp"
 
 namespace omniexec {
@@ -142,6 +143,7 @@ ConfigContext SignalGraph::context_for(const std::string& instance, std::int64_t
   ctx.scenario_file = scenario_.file;
   ctx.vehicle_file = scenario_.vehicle_file;
   ctx.initial_state = &scenario_.initial_state;
+  if (events_ != nullptr) ctx.events = events_->sink_for(instance);
   return ctx;
 }
 
@@ -160,6 +162,7 @@ void SignalGraph::load(Instance& inst, PluginLoader& loader, bool is_plant) {
     c.plugin_src.fail("plugin '" + c.plugin + "' is a plant plugin; tasks need task plugins");
   }
   inst.params = validate(*inst.lib, c);
+  inst.supervisor = !is_plant && std::string_view(d.category) == "supervisor";
   inst.divisor = rate_divisor(scenario_.rate_hz, c.rate_hz);
   if (inst.divisor == 0) {
     c.rate_src.fail("task '" + c.instance + "' rate " + format_double(c.rate_hz) + " Hz does not divide the base rate " +
@@ -330,11 +333,14 @@ void SignalGraph::allocate_and_bind(bool check_finite) {
       const SignalSlot* s = find(signal_of(inst->config, p.name));
       inst->ports.bind(p.name, p.type, false, bus_.data() + s->offset, true);
       if (check_finite) inst->outputs_guard.add(s->offset, p.type);
+      inst->output_ranges.push_back({static_cast<std::uint32_t>(s->offset),
+                                     static_cast<std::uint32_t>(signal_type_info(p.type).doubles)});
     }
   }
 }
 
-void SignalGraph::configure(PluginLoader& loader) {
+void SignalGraph::configure(PluginLoader& loader, EventLog* events) {
+  events_ = events;
   auto configure_one = [&](Instance& inst) {
     const ConfigContext ctx = context_for(inst.config.instance, inst.divisor);
     try {
@@ -517,6 +523,35 @@ std::string SignalGraph::describe_signals() const {
     o << "\n";
   }
   return o.str();
+}
+
+}  // namespace omniexec
+
+namespace omniexec {
+
+const SignalSlot* SignalGraph::slot_at(std::int64_t index) const noexcept {
+  if (index < 0) return nullptr;
+  const auto i = static_cast<std::size_t>(index);
+  for (const auto& sl : slots_) {
+    if (i >= sl.offset && i < sl.offset + signal_type_info(sl.type).doubles) return &sl;
+  }
+  return nullptr;
+}
+
+void Instance::save_outputs(const double* bus) noexcept {
+  double* out = last_good.data();
+  for (const auto& r : output_ranges) {
+    std::copy(bus + r.offset, bus + r.offset + r.n, out);
+    out += r.n;
+  }
+}
+
+void Instance::restore_outputs(double* bus) const noexcept {
+  const double* in = last_good.data();
+  for (const auto& r : output_ranges) {
+    std::copy(in, in + r.n, bus + r.offset);
+    in += r.n;
+  }
 }
 
 }  // namespace omniexec

@@ -30,6 +30,7 @@
 namespace omniexec {
 
 struct Instance;
+class EventLog;
 
 /// One signal's place on the bus.
 struct SignalSlot {
@@ -78,6 +79,19 @@ struct Instance {
   double dt = 0;             ///< its period, s
   Histogram timing;          ///< compute time per call
   FiniteGuard outputs_guard; ///< its outputs (tasks: after step; the plant: after advance)
+  /// A supervisor (descriptor category "supervisor"): the executive hands it
+  /// other tasks' non-finite outputs instead of failing the run.
+  bool supervisor = false;
+  /// Every output port's storage on the bus, and (in runs with a supervisor)
+  /// their values after the last step whose outputs were all finite.
+  std::vector<FiniteGuard::Range> output_ranges;
+  std::vector<double> last_good;
+  bool faulty = false;  ///< its last step wrote a non-finite output
+  EventSink* events = nullptr;  ///< tasks: its events' sink (the executive's for it)
+  /// Real-time: keep the outputs as they are now as the last good ones /
+  /// put the last good ones back on the bus.
+  void save_outputs(const double* bus) noexcept;
+  void restore_outputs(double* bus) const noexcept;
   /// The plugin stepping now: config.plugin, or after a swap the swapped-in
   /// one's (a pointer, so the swap on the tick assigns no string).
   const std::string* running = nullptr;
@@ -110,7 +124,7 @@ class SignalGraph {
   /// Create and configure() the plant, then every task in execution order,
   /// then the replacement plugins of swap events (a refusal there only
   /// cancels the swap). Throws ScenarioError for a refused configuration.
-  void configure(PluginLoader& loader);
+  void configure(PluginLoader& loader, EventLog* events);
   /// Every plugin's deactivate(): tasks, waiting replacements, plant.
   void deactivate_all() noexcept;
 
@@ -141,6 +155,9 @@ class SignalGraph {
   /// An expression name "signal.field" or "signal.field.component" bound to
   /// the bus; nullopt when there is no such signal, field or component.
   std::optional<ExprBinding> resolve(std::string_view name) const;
+  /// Real-time: the signal (or internal storage) that holds a bus index;
+  /// nullptr when none does.
+  const SignalSlot* slot_at(std::int64_t index) const noexcept;
   /// "signal.field.component" of a bus index.
   std::string bus_name(std::int64_t index) const;
   /// The signals, producers and consumers, one line each (omniexec check).
@@ -156,6 +173,7 @@ class SignalGraph {
   void prepare_swap(const PluginConfig& pc, PluginLoader& loader);
 
   const Scenario& scenario_;
+  EventLog* events_ = nullptr;  // set by configure()
   std::unique_ptr<Instance> plant_;
   std::vector<std::unique_ptr<Instance>> tasks_;  // execution order
   std::vector<std::unique_ptr<SwapSlot>> swaps_;  // as Scenario::swaps

@@ -1,6 +1,8 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 #include "summary.hpp"
 
+#include <algorithm>
+
 #include "json.hpp"
 
 namespace omniexec {
@@ -90,6 +92,50 @@ std::string summary_json(const Scenario& s, const RunSummary& r) {
   j.value("rows", r.log_rows);
   j.value("rows_dropped", r.log_rows_dropped);
   j.end_object();
+  // Events (events.csv has them all): counted per transition, the first 64 listed.
+  j.begin_object("events");
+  j.value("file", r.events_path);
+  j.value("count", static_cast<std::uint64_t>(r.events.size()));
+  j.value("dropped", r.events_dropped);
+  {
+    std::vector<std::pair<std::string, std::uint64_t>> counts;  // in order of first appearance
+    for (const auto& e : r.events) {
+      const std::string key = e.source + " " + e.kind + " " + e.from + " -> " + e.to;
+      auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == key; });
+      if (it == counts.end()) {
+        counts.emplace_back(key, 1);
+      } else {
+        ++it->second;
+      }
+    }
+    j.begin_object("counts");
+    for (const auto& [key, n] : counts) j.value(key, n);
+    j.end_object();
+  }
+  j.begin_array("first");
+  for (std::size_t i = 0; i < r.events.size() && i < 64; ++i) {
+    const EventText& e = r.events[i];
+    j.begin_object();
+    j.value("tick", e.tick);
+    j.value("t", e.t);
+    j.value("source", e.source);
+    j.value("kind", e.kind);
+    j.value("from", e.from);
+    j.value("to", e.to);
+    j.value("reason", e.reason);
+    j.value("value", e.value);
+    j.value("code", static_cast<std::int64_t>(e.code));
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  if (r.supervised) {
+    j.begin_object("supervisor");
+    j.value("contained_faults", r.contained_faults);
+    j.value("first_contained_fault", r.first_contained_fault);
+    j.value("faults_expected", s.expect_faults);
+    j.end_object();
+  }
   // operator new on the tick thread inside tick(): from the heap, and from
   // plugins' scratch arenas (omniexec/scratch.hpp); malloc() is not seen.
   j.begin_object("tick_allocations");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "clock.hpp"
+#include "event_log.hpp"
 #include "scenario.hpp"
 #include "timing.hpp"
 
@@ -75,6 +76,16 @@ struct RunSummary {
   std::uint64_t tick_scratch_allocations = 0;
   std::int64_t param_events_refused = 0;
   std::optional<StopReport> stopped_by;  ///< set when a stop condition ended the run
+  /// The run's events (tasks' and the executive's), in order, and those the
+  /// event store had no room for; events.csv beside the log ("" without one).
+  std::vector<EventText> events;
+  std::uint64_t events_dropped = 0;
+  std::string events_path;
+  /// A supervisor task ran: task steps whose non-finite outputs it was
+  /// handed (set back to the last good values), and the first of them.
+  bool supervised = false;
+  std::int64_t contained_faults = 0;
+  std::string first_contained_fault;
   std::vector<SwapReport> swaps;  ///< timeline swap events, in scenario order  ///< timeline param events whose set_param() said no
   std::string log_path;
   std::vector<ExpectationResult> expectations;

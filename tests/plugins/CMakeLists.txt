@@ -3,7 +3,7 @@
 # small well-behaved ones for the scheduler tests and deliberately broken ones
 # for the loader's refusals. Tests point OMNIEXEC_PLUGIN_PATH here.
 set(OMNIEXEC_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins PARENT_SCOPE)
-foreach(name relay source integrator burn bad_abi no_entry wrong_name planted)
+foreach(name relay source integrator burn bad_abi no_entry wrong_name planted broken_controller watchdog)
   add_library(omniexec_plugin_${name} MODULE ${name}.cpp)
   set_target_properties(omniexec_plugin_${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/plugins)

@@ -77,6 +77,15 @@ void print_summary(const Scenario& s, const RunSummary& r, const fs::path& out) 
                 e.config.bound == ExpectationConfig::Bound::kBelow ? "below" : "above",
                 format_double(e.config.limit).c_str());
   }
+  if (!r.events.empty() || r.events_dropped > 0) {
+    std::printf("  events: %zu%s (%s)\n", r.events.size(),
+                r.events_dropped > 0 ? (", " + std::to_string(r.events_dropped) + " dropped").c_str() : "",
+                r.events_path.empty() ? "no events.csv" : r.events_path.c_str());
+    for (std::size_t i = 0; i < r.events.size() && i < 12; ++i) {
+      std::printf("    t = %s s: %s\n", format_double(r.events[i].t).c_str(), r.events[i].describe().c_str());
+    }
+    if (r.events.size() > 12) std::printf("    ... %zu more in events.csv\n", r.events.size() - 12);
+  }
   if (!r.metrics.empty()) std::printf("  metrics:\n");
   for (const auto& e : r.metrics) {
     std::printf("    %s: %s = %s\n", e.config.name.c_str(), to_string(e.config.stat),
@@ -112,6 +121,18 @@ int run(const RunArgs& args) {
   const Scenario& scenario = exec->scenario();
   const fs::path out = args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out);
   if (!make_output_folder(out)) return kExitBadInput;
+  // Events (a supervisor's mode changes, contained faults): on stderr as
+  // they come in real-time runs, and on DDS when the bridge runs.
+#if defined(OMNIEXEC_WITH_DDS)
+  DdsBridge* event_bridge = nullptr;  // set below once the bridge exists
+#endif
+  const bool paced = scenario.clock != ClockKind::kSim;
+  exec->set_event_handler([&, paced](const EventText& e) {
+    if (paced) std::fprintf(stderr, "omniexec: t = %.3f s: %s\n", e.t, e.describe().c_str());
+#if defined(OMNIEXEC_WITH_DDS)
+    if (event_bridge != nullptr) event_bridge->publish_task_event(e);
+#endif
+  });
   try {
     exec->start(args.no_log ? std::string() : (out / "log.csv").string());
   } catch (const ScenarioError& e) {  // require_realtime refused
@@ -141,6 +162,7 @@ int run(const RunArgs& args) {
                    static_cast<long long>(scenario.dds.wait_for_readers), scenario.dds.wait_timeout_s);
     }
     exec->set_tick_observer(dds.get());
+    event_bridge = dds.get();
     dds->publish_event(DdsBridge::EventKind::kStart, exec->current_tick(), 0.0, 0);
   }
 #else
@@ -161,7 +183,10 @@ int run(const RunArgs& args) {
   }
   exec->run(&g_stop);
   exec->set_tick_observer(nullptr);
-  RunSummary r = exec->finish();
+  RunSummary r = exec->finish();  // hands the last events over (to the bridge too)
+#if defined(OMNIEXEC_WITH_DDS)
+  event_bridge = nullptr;
+#endif
 #if defined(OMNIEXEC_WITH_DDS)
   if (dds) {
     const int status = r.interrupted ? 2 : (r.error.empty() ? 0 : 1);

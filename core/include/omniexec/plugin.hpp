@@ -33,7 +33,7 @@ namespace omniexec {
 
 /// Bumped whenever a change to this header or to signals.hpp breaks binary
 /// compatibility of plugins. The loader refuses any other value.
-inline constexpr std::uint32_t kAbiVersion = 3;
+inline constexpr std::uint32_t kAbiVersion = 4;
 
 /// Thrown by configure() (and by Params accessors) for bad configuration.
 /// The message should carry the offending values; the executive prefixes
@@ -199,6 +199,42 @@ class Ports {
   virtual void* resolve(std::string_view port, SignalType type, bool input) const = 0;
 };
 
+/// A discrete change of state that a task reports from step(): a
+/// supervisor's mode change, a failsafe. The executive stamps it with the
+/// tick, the time and the task, writes it to events.csv beside the log,
+/// counts it in summary.json, publishes it on DDS (omniexec/events) and, in
+/// real-time runs, prints it on stderr (all off the tick).
+/// The strings must have static storage (string literals): only the
+/// pointers are kept.
+struct Event {
+  const char* kind = "";    ///< what changed, e.g. "mode"
+  const char* from = "";    ///< the state before, e.g. "free"
+  const char* to = "";      ///< the state after, e.g. "hold"
+  const char* reason = "";  ///< why, e.g. "link_lost"
+  double value = 0;         ///< the measured value behind the reason (NaN: none)
+  std::int32_t code = 0;    ///< a number for `to` (RunEvent.status on DDS)
+};
+
+/// Where a task reports its events (ConfigContext::events).
+class EventSink {
+ public:
+  virtual ~EventSink() = default;
+  /// Real-time: no allocation, no lock, no I/O. False when the run's event
+  /// store is full (the event is counted as dropped in summary.json).
+  virtual bool emit(const Event& event) noexcept = 0;
+};
+
+/// What the executive hands a supervisor task (descriptor category
+/// "supervisor") when another task wrote a non-finite output: the run goes
+/// on, the task's outputs are set back to their last finite values, and
+/// every supervisor's fault() is called before the next task steps.
+struct Fault {
+  const char* task = "";    ///< the task's name in the scenario
+  const char* signal = "";  ///< the signal it wrote
+  double value = 0;         ///< the first value that was not finite
+  std::int64_t tick = 0;
+};
+
 /// Non-real-time facts about the run, handed to configure().
 struct ConfigContext {
   std::string instance;      ///< the task's name in the scenario ("plant" for the plant)
@@ -208,6 +244,8 @@ struct ConfigContext {
   std::string scenario_file; ///< path of the scenario
   std::string vehicle_file;  ///< path of the vehicle file, "" when none
   const State* initial_state = nullptr;  ///< plants: initial body state from the scenario
+  /// Tasks: where step() reports events; never null (valid until deactivate()).
+  EventSink* events = nullptr;
 
   /// A seed for a named random stream of this instance, derived from the
   /// run's seed, stable across runs and platforms.
@@ -246,6 +284,9 @@ class Task {
   /// to the current input. The default does nothing (right for a plugin
   /// whose output is a function of its inputs).
   virtual void hand_over(const StepContext& ctx) noexcept { (void)ctx; }
+  /// Real-time, supervisors only (category "supervisor"): another task's
+  /// output was not finite at this tick (see Fault). The default ignores it.
+  virtual void fault(const Fault& fault) noexcept { (void)fault; }
 };
 
 /// A plant plugin: the simulated (or real) vehicle.

@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "omniexec/plugin.hpp"
 
@@ -25,6 +26,14 @@ struct HarnessOptions {
   std::string vehicle_file;       ///< optional vehicle YAML file
   State initial_state{};          ///< plants only; q_WB defaults to identity
   bool has_initial_state = false;
+};
+
+/// An event a task reported through ConfigContext::events, with the tick
+/// of the step that reported it.
+struct HarnessEvent {
+  std::int64_t tick = 0;
+  double t = 0;
+  Event event;
 };
 
 class PluginHarness {
@@ -57,6 +66,11 @@ class PluginHarness {
   /// result for plants, true for tasks.
   bool step();
   bool set_param(std::string_view name, double value);
+  /// Tasks: hand them a Fault as the executive does for a supervisor (at
+  /// the current tick), before the next step().
+  void fault(const char* task, const char* signal, double value);
+  /// The events the plugin reported so far (the first 4096).
+  const std::vector<HarnessEvent>& events() const;
 
   double time() const;
   std::int64_t tick() const;

@@ -99,6 +99,16 @@ inline constexpr int kStickAxes = 4;
   F(iterations, 1, "1", "-", "", Count, "", "solver iterations of this step")
 
 // The list of all signal types: (CppName, yaml_name, FIELDS macro).
+#define OMNIEXEC_SUPERVISOR_STATUS_FIELDS(F)                                              \
+  F(mode, 1, "enum", "-", "", Enum, "", "0 free flight, 1 contact, 2 hold, 3 land, 4 disarm")       \
+  F(reason, 1, "enum", "-", "", Enum, "", "cause of the last transition: 0 start, 1 fault, 2 saturation, 3 unallocated, 4 link, 5 contact, 6 estimator, 7 touchdown, 8 recovered, 9 hold timeout, 10 released") \
+  F(transitions, 1, "1", "-", "", Count, "", "mode transitions since start (cumulative)")           \
+  F(faults, 1, "1", "-", "", Count, "", "task steps with a non-finite output handed to it (cumulative)") \
+  F(time_in_mode, 1, "s", "-", "", Value, "", "time since the last transition")                    \
+  F(contact_force, 1, "N", "-", "", Value, "", "estimated force against the contact (along its normal), 0 without") \
+  F(push_offset, 1, "m", "-", "", Value, "", "how far the reference is held back from the surface by the force limit") \
+  F(armed, 1, "1", "-", "", Flag, "", "1 armed, 0 disarmed (rotors stopped)")
+
 #define OMNIEXEC_SIGNAL_TYPES(X)                                   \
   X(State, "state", OMNIEXEC_STATE_FIELDS)                         \
   X(Reference, "reference", OMNIEXEC_REFERENCE_FIELDS)             \
@@ -110,7 +120,8 @@ inline constexpr int kStickAxes = 4;
   X(Timing, "timing", OMNIEXEC_TIMING_FIELDS)                      \
   X(ServoLag, "servo_lag", OMNIEXEC_SERVO_LAG_FIELDS)              \
   X(Scalar, "scalar", OMNIEXEC_SCALAR_FIELDS)                      \
-  X(AllocationStatus, "allocation_status", OMNIEXEC_ALLOCATION_STATUS_FIELDS)
+  X(AllocationStatus, "allocation_status", OMNIEXEC_ALLOCATION_STATUS_FIELDS) \
+  X(SupervisorStatus, "supervisor_status", OMNIEXEC_SUPERVISOR_STATUS_FIELDS)
 
 namespace detail {
 template <int N>

@@ -53,6 +53,7 @@ class OmniPrioAllocator final : public Task {
     omniquad::declare_moment_shares(spec);  // of the preferred static allocation
     omniquad::declare_vehicle_params(spec, kVehicleGroups);
     spec.input<Wrench>("wrench_cmd", "commanded force [N] and torque about the body origin [N m], frame 1 = B");
+    omniquad::declare_disarm_input(spec);
     spec.input<ActuatorState>("actuator_state",
                               "actual tilts [rad] (the plant's actuator_state); unconnected: the last command's",
                               true);
@@ -78,6 +79,7 @@ class OmniPrioAllocator final : public Task {
     const double period = 1.0 / ctx.rate_hz;
     horizon_ = h < 0 ? servo.dead_time + servo.time_constant + period : (h == 0 ? period : h);
     in_ = &ports.input<Wrench>("wrench_cmd");
+    disarm_ = omniquad::bind_disarm_input(ports);
     actual_ = ports.connected("actuator_state") ? &ports.input<ActuatorState>("actuator_state") : nullptr;
     out_ = &ports.output<ActuatorCommand>("actuator_cmd");
     unallocated_ = &ports.output<Wrench>("unallocated");
@@ -110,6 +112,22 @@ class OmniPrioAllocator final : public Task {
     }
     if (!actual_ok) {
       for (int i = 0; i < kRotors; ++i) alpha_now[i] = last_good_.alpha[i];
+    }
+    if (omniquad::disarmed(disarm_)) {  // rotors stopped: nothing of the request is made
+      allocation_.preferred().rest_command(last_good_.omega, last_good_.alpha);
+      last_good_.saturated = 0.0;
+      for (int i = 0; i < kRotors; ++i) thrust_[i] = allocation_.vehicle().rotor.thrust(last_good_.omega[i]);
+      *out_ = last_good_;
+      const bool usable = w.allFinite() && cmd.frame == kWrenchInBody;
+      for (int r = 0; r < 3; ++r) {
+        unallocated_->f[r] = usable ? w[r] : 0.0;
+        unallocated_->tau[r] = usable ? w[3 + r] : 0.0;
+      }
+      unallocated_->frame = kWrenchInBody;
+      *status_ = AllocationStatus{};
+      status_->count = kRotors;
+      status_->saturated_count = static_cast<double>(saturated_count_);
+      return;
     }
     if (!w.allFinite() || cmd.frame != kWrenchInBody) {
       ++unreachable_count_;
@@ -159,6 +177,7 @@ class OmniPrioAllocator final : public Task {
   long saturated_count_ = 0;
   long unreachable_count_ = 0;
   const Wrench* in_ = nullptr;
+  const Scalar* disarm_ = nullptr;
   const ActuatorState* actual_ = nullptr;
   ActuatorCommand* out_ = nullptr;
   Wrench* unallocated_ = nullptr;

@@ -170,5 +170,27 @@ TEST(OmniPrio, RefusesBadWeights) {
   }
 }
 
+// disarm >= 0.5: rotors at omega_min, tilts at zero; nothing of the
+// request is made, so all of it is unallocated.
+TEST(OmniPrio, TheDisarmInputStopsTheRotors) {
+  PluginHarness h("omni_prio", "{}", with_vehicle());
+  h.configure();
+  h.activate();
+  const Vec6 w = hover(2.0);
+  EXPECT_GT(step(h, w).omega[0], 1000.0);
+  h.input<Scalar>("disarm").value = 1.0;
+  const ActuatorCommand& c = step(h, w);
+  for (int i = 0; i < kRotors; ++i) {
+    EXPECT_EQ(c.omega[i], kVehicle.rotor.omega_min) << i;
+    EXPECT_EQ(c.alpha[i], 0.0) << i;
+  }
+  const Wrench& u = h.output<Wrench>("unallocated");
+  EXPECT_EQ(u.f[0], 2.0);
+  EXPECT_EQ(u.f[2], w[2]);
+  EXPECT_EQ(h.output<AllocationStatus>("allocation_status").saturated, 0.0);
+  h.input<Scalar>("disarm").value = 0.0;
+  EXPECT_GT(step(h, w).omega[0], 1000.0);
+}
+
 }  // namespace
 }  // namespace omniexec

@@ -43,6 +43,7 @@ class OmniStaticAllocator final : public Task {
     omniquad::declare_vehicle_params(spec, kVehicleGroups);
     spec.input<Wrench>("wrench_cmd",
                        "commanded force [N] and torque about the body origin [N m], frame 1 = B");
+    omniquad::declare_disarm_input(spec);
     spec.output<ActuatorCommand>(
         "actuator_cmd", "rotor speeds omega [rad/s] and tilt angles alpha [rad], count = 4, "
                         "saturated, unreachable_count");
@@ -55,6 +56,7 @@ class OmniStaticAllocator final : public Task {
     allocation_.configure(omniquad::read_vehicle_params(params, kVehicleGroups),
                           static_cast<Mode>(params.get_choice("mode")));
     in_ = &ports.input<Wrench>("wrench_cmd");
+    disarm_ = omniquad::bind_disarm_input(ports);
     out_ = &ports.output<ActuatorCommand>("actuator_cmd");
   }
 
@@ -71,6 +73,12 @@ class OmniStaticAllocator final : public Task {
 
   /// Real-time.
   void step(const StepContext&) noexcept override {
+    if (omniquad::disarmed(disarm_)) {  // rotors stopped, whatever is asked
+      allocation_.rest_command(last_good_.omega, last_good_.alpha);
+      last_good_.saturated = 0.0;
+      *out_ = last_good_;
+      return;
+    }
     const Wrench& cmd = *in_;
     Vec6 w;
     w << cmd.f[0], cmd.f[1], cmd.f[2], cmd.tau[0], cmd.tau[1], cmd.tau[2];
@@ -108,6 +116,7 @@ class OmniStaticAllocator final : public Task {
   long unreachable_count_ = 0;
   long rejected_inputs_ = 0;
   const Wrench* in_ = nullptr;
+  const Scalar* disarm_ = nullptr;
   ActuatorCommand* out_ = nullptr;
 };
 

@@ -122,10 +122,13 @@ TEST(OmniStatic, DescriptorAndPorts) {
   EXPECT_EQ(h.descriptor().kind, PluginKind::Task);
   const auto& in = h.spec().inputs();
   const auto& out = h.spec().outputs();
-  ASSERT_EQ(in.size(), 1u);
+  ASSERT_EQ(in.size(), 2u);
   EXPECT_EQ(in[0].name, "wrench_cmd");
   EXPECT_EQ(in[0].type, SignalType::Wrench);
   EXPECT_FALSE(in[0].optional);
+  EXPECT_EQ(in[1].name, "disarm");
+  EXPECT_EQ(in[1].type, SignalType::Scalar);
+  EXPECT_TRUE(in[1].optional);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].name, "actuator_cmd");
   EXPECT_EQ(out[0].type, SignalType::ActuatorCommand);
@@ -467,6 +470,26 @@ TEST(OmniStatic, HoverGivesFourEqualSpeedsAndZeroTilt) {
     }
     ::testing::Test::RecordProperty("hover_fraction", std::to_string(c.omega[0] / 2199.17));
   }
+}
+
+// disarm >= 0.5: rotors at omega_min (0), tilts at zero, whatever is
+// asked; back to 0: the command again.
+TEST(OmniStatic, TheDisarmInputStopsTheRotors) {
+  PluginHarness h("omni_static", "{}", with_vehicle());
+  h.configure();
+  h.activate();
+  const Vec6 w = wrench(2, 0, 2.1 * kG, 0, 0, 0.2);
+  const ActuatorCommand flying = allocate(h, w);
+  EXPECT_GT(flying.omega[0], 1000.0);
+  h.input<Scalar>("disarm").value = 1.0;
+  const ActuatorCommand& c = allocate(h, w);
+  for (int i = 0; i < kRotors; ++i) {
+    EXPECT_EQ(c.omega[i], kVehicle.rotor.omega_min) << i;
+    EXPECT_EQ(c.alpha[i], 0.0) << i;
+  }
+  EXPECT_EQ(c.saturated, 0.0);
+  h.input<Scalar>("disarm").value = 0.0;
+  EXPECT_EQ(allocate(h, w).omega[0], flying.omega[0]);
 }
 
 }  // namespace

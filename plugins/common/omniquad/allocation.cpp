@@ -73,6 +73,17 @@ void declare_moment_shares(omniexec::PluginSpec& spec) {
            "rotors' drag differential");
 }
 
+void declare_disarm_input(omniexec::PluginSpec& spec) {
+  spec.input<omniexec::Scalar>("disarm",
+                               "1: disarmed, rotors at omega_min and tilts at zero (e.g. a supervisor's disarm "
+                               "output); 0 or unconnected: flying",
+                               true);
+}
+
+const omniexec::Scalar* bind_disarm_input(const omniexec::Ports& ports) {
+  return ports.connected("disarm") ? &ports.input<omniexec::Scalar>("disarm") : nullptr;
+}
+
 Eigen::Vector3d read_moment_shares(const omniexec::Params& params) {
   return {params.get_double("k_roll"), params.get_double("k_pitch"), params.get_double("k_yaw")};
 }

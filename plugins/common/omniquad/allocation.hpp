@@ -50,6 +50,14 @@ namespace omniquad {
 void declare_moment_shares(omniexec::PluginSpec& spec);
 Eigen::Vector3d read_moment_shares(const omniexec::Params& params);
 
+/// Non-real-time: declare the allocators' optional input `disarm` (a
+/// scalar, e.g. a supervisor's: value >= 0.5 stops the rotors; 0, and an
+/// unconnected input, flies) and bind it (nullptr when unconnected).
+void declare_disarm_input(omniexec::PluginSpec& spec);
+const omniexec::Scalar* bind_disarm_input(const omniexec::Ports& ports);
+/// Real-time: the rotors must stop (the disarm input says so).
+inline bool disarmed(const omniexec::Scalar* disarm) noexcept { return disarm != nullptr && disarm->value >= 0.5; }
+
 /// Real-time: set the moment share named `name` ("k_roll", "k_pitch",
 /// "k_yaw") of k to `value` in [0, 1]; false (k unchanged) for another name
 /// or value. The allocator plugins' set_param().
