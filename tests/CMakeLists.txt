@@ -107,7 +107,7 @@ if(TARGET omniexec_dds)
   # (loopback; and two network namespaces where `ip netns add` is permitted).
   omniexec_plugin_test(remote_joystick_test SOURCES remote_joystick_test.cpp LABELS "dds;realtime" TIMEOUT 600
     LIBS omniexec_dds omniexec_dds_types CycloneDDS::ddsc omniexec_alloc_counter
-    PLUGINS ${OMNIEXEC_STACK} dds_joystick finger serial_joystick rc_admittance)
+    PLUGINS ${OMNIEXEC_STACK} dds_joystick finger serial_joystick rc_admittance failsafe)
   if(TARGET remote_joystick_test)
     add_dependencies(remote_joystick_test omniexec-joystick)
   endif()
@@ -149,7 +149,7 @@ omniexec_plugin_test(golden_test SOURCES golden_test.cpp LABELS "scenario;golden
 # core/dds/omniexec_signals.idl mirrors signals.hpp field for field (a check of the text: no DDS).
 omniexec_add_test(idl_test SOURCES idl_test.cpp LIBS omniexec_core LABELS unit)
 # omniexec envelope (tools/omniexec/envelope_command.cpp) through the CLI.
-omniexec_plugin_test(envelope_test SOURCES envelope_test.cpp LABELS unit PLUGINS omni_static)
+omniexec_plugin_test(envelope_test SOURCES envelope_test.cpp LABELS unit PLUGINS omni_static omni_prio)
 if(TARGET envelope_test)
   add_dependencies(envelope_test omniexec-omniquad)
 endif()

@@ -54,6 +54,47 @@ TEST(Envelope, WritesTablesJsonAndPlots) {
   }
 }
 
+// omni_prio beside omni_static on the same samples: it settles over periods
+// (its tilts move at most rate x horizon from where they are), and every
+// sample it is credited with is checked against the vehicle's limits and
+// the forward model by the tool itself. With equal weights it reaches every
+// axis maximum of omni_static and more yaw torque (it uses the rotors'
+// drag and the tilts together); the default priority weights shrink its
+// roll/pitch torque at F = 0 (docs/envelope.md, "Allocators side by side").
+TEST(Envelope, ThePrioritisedAllocatorBesideTheStaticOne) {
+  const auto dir = test::temp_dir("envelope_compare");
+  auto r = test::run_omniquad({"envelope", kVehicle, "--samples", "200", "--no-plots", "--compare", "omni_prio",
+                               "--compare-params", "{weights: [1, 1, 1, 1, 1, 1]}", "--out", dir.string()},
+                              "envelope");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const YAML::Node j = YAML::LoadFile((dir / "envelope.json").string());
+  EXPECT_EQ(j["compared"]["allocator"].as<std::string>(), "omni_prio");
+  for (const char* set : {"force", "torque", "torque_at_hover"}) {
+    for (const char* a : {"+x", "-x", "+y", "-y", "+z", "-z"}) {
+      const double old_max = j[set]["axis_max"][a].as<double>();
+      const double new_max = j["compared"][set]["axis_max"][a].as<double>();
+      EXPECT_GE(new_max, old_max * (1 - 1e-4)) << set << " " << a;
+    }
+  }
+  EXPECT_GT(j["compared"]["torque"]["axis_max"]["+z"].as<double>(),
+            1.01 * j["torque"]["axis_max"]["+z"].as<double>());
+  const std::string md = test::read_file(dir / "envelope.md");
+  EXPECT_NE(md.find("| quantity | `omni_static` | `omni_prio` | difference |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| reachable samples, force | "), std::string::npos) << md;
+  // The default weights: its roll/pitch torque at F = 0 is below omni_static's.
+  r = test::run_omniquad({"envelope", kVehicle, "--samples", "50", "--no-plots", "--allocator", "omni_prio", "--out",
+                          (dir / "default").string()},
+                         "envelope");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const YAML::Node d = YAML::LoadFile((dir / "default" / "envelope.json").string());
+  EXPECT_LT(d["torque"]["axis_max"]["+x"].as<double>(), 0.9 * j["torque"]["axis_max"]["+x"].as<double>());
+  // An unknown allocator to compare with is bad input.
+  r = test::run_omniquad({"envelope", kVehicle, "--compare", "no_such_allocator", "--out", (dir / "bad").string()},
+                         "envelope");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no_such_allocator"), std::string::npos) << r.err;
+}
+
 TEST(Envelope, DeterministicForASeed) {
   const auto dir = test::temp_dir("envelope_seed");
   std::string json[3];

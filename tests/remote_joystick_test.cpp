@@ -23,6 +23,7 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -418,6 +419,62 @@ TEST(RemoteJoystick, FliesAcrossDdsFailsSafeWhenKilledAndResumesWhenRestarted) {
   for (std::size_t i = kill_row; i < back; ++i) EXPECT_EQ(px_ref[i], px_ref[kill_row]) << "row " << i;
   // ... and the second joystick flies it on.
   EXPECT_GT(x.back(), x[back] + 0.1);
+}
+
+// The failsafe supervisor in the remote-joystick stack: the joystick process
+// is killed in flight; dds_joystick's failsafe (timeout, deadline or
+// liveliness) makes sticks.valid 0, the supervisor holds, lands and disarms;
+// each transition on stderr (a real-time run), on omniexec/events (after
+// the joystick's failsafe event) and in events.csv.
+TEST(RemoteJoystick, ASupervisorHoldsLandsAndDisarmsWhenTheJoystickIsKilled) {
+  test::use_isolated_loopback();
+  const int dom = 66;
+  Events events(dom);
+  const auto dir = test::temp_dir("remote_joystick_supervised");
+  const std::string out = (dir / "out").string();
+  Child exec(executive_args(out, dom, 16.0,
+                            {"--set", "tasks.supervisor={plugin: failsafe, params: {link_timeout: 0.05, hold_time: 1.0}}",
+                             "--set", "tasks.controller.remap={reference: reference_cmd, wrench_cmd: wrench_request}",
+                             "--set", "tasks.controller.delayed=[reference]", "--set", "record.signals=[]",
+                             "--set", "stop_if=[{name: flipped, when: 'abs(roll(state_true.q_WB)) > 1.2'}]"}),
+             (dir / "exec").string());
+  std::optional<Child> js;
+  js.emplace(joystick_args(dom), (dir / "js").string());
+  ASSERT_TRUE(events.wait_count(1, 30)) << exec.output() << js->output();
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // flying forward
+  js->signal(SIGKILL);
+  ASSERT_TRUE(js->wait(10));
+  ASSERT_TRUE(exec.wait(60)) << exec.output();
+  EXPECT_EQ(exec.exit_code(), 0) << exec.output();
+  const std::string err = test::read_file(exec.err);
+  const auto hold = err.find("supervisor mode free -> hold (link_lost, 0.05)");
+  const auto land = err.find("supervisor mode hold -> land (hold_timeout, 1)");
+  const auto disarm = err.find("supervisor mode land -> disarm (touchdown, ");
+  ASSERT_NE(hold, std::string::npos) << err;
+  ASSERT_NE(land, std::string::npos) << err;
+  ASSERT_NE(disarm, std::string::npos) << err;
+  EXPECT_LT(hold, land);
+  EXPECT_LT(land, disarm);
+  // On DDS: the joystick's failsafe, then the three mode changes, in order.
+  events.take(events.seen);
+  std::vector<std::string> order;
+  for (const auto& e : events.seen) {
+    if (e.kind == omniexec_dds_kEventJoystickFailsafe) order.push_back("joystick_failsafe");
+    if (e.kind == omniexec_dds_kEventTask) order.push_back(std::string(e.source) + " " + e.what + " " + e.reason);
+  }
+  const std::vector<std::string> tail = {"joystick_failsafe", "supervisor mode free -> hold link_lost",
+                                         "supervisor mode hold -> land hold_timeout",
+                                         "supervisor mode land -> disarm touchdown"};
+  ASSERT_GE(order.size(), tail.size());
+  EXPECT_EQ(std::vector<std::string>(order.end() - 4, order.end()), tail);
+  // events.csv has them too; the vehicle is on its gear, rotors stopped.
+  const auto ev = test::lines(test::read_file(dir / "out" / "events.csv"));
+  ASSERT_EQ(ev.size(), 4u) << test::read_file(dir / "out" / "events.csv");
+  EXPECT_NE(ev[1].find(",supervisor,mode,free,hold,link_lost,"), std::string::npos);
+  const Log log(test::read_file(dir / "out" / "log.csv"));
+  EXPECT_EQ(log["supervisor_status.mode"].back(), 4.0);
+  EXPECT_LT(log["state.p_WB.z"].back(), 0.13);
+  EXPECT_GT(*std::max_element(log["state.p_WB.x"].begin(), log["state.p_WB.x"].end()), 0.05);  // it flew first
 }
 
 TEST(RemoteJoystick, ToolHelpAndBadInput) {

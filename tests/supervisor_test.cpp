@@ -90,6 +90,9 @@ TEST(Supervisor, AnotherTasksNonFiniteOutputIsContainedAndHandedToIt) {
   EXPECT_EQ(j["events"]["counts"]["w fault_seen a -> rate_cmd"].as<int>(), 301);
   EXPECT_EQ(j["events"]["first"].size(), 64u);
   EXPECT_EQ(j["events"]["first"][0]["tick"].as<int>(), 200);
+  // Containing, telling the supervisor and recording events happen on the
+  // tick: without an allocation.
+  EXPECT_EQ(j["tick_allocations"]["heap"].as<int>(), 0);
 }
 
 TEST(Supervisor, AContainedFaultFailsARunThatDoesNotExpectOne) {
@@ -201,6 +204,7 @@ TEST(FailsafeScenarios, ABrokenControllerIsContainedHeldThenLanded) {
   EXPECT_EQ(x.events[3], "6000,6,supervisor,mode,hold,land,hold_timeout,1,3");
   EXPECT_NE(x.events[4].find(",supervisor,mode,land,disarm,touchdown,"), std::string::npos) << x.events[4];
   EXPECT_EQ(x.summary["supervisor"]["contained_faults"].as<int>(), 7001);
+  EXPECT_EQ(x.summary["tick_allocations"]["heap"].as<int>(), 0);
   // The same run not declaring the fault expected fails on it.
   const CliRun y = run("tests/scenarios/failsafe_nan.yaml", "failsafe_nan_unexpected", {"--set", "expect_faults=false"});
   EXPECT_EQ(y.r.code, 1);

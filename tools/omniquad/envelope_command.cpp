@@ -49,6 +49,16 @@ using omniquad::Vec3;
 using omniquad::Vec6;
 
 constexpr int kBisectionSteps = 60;
+// An allocator that reads the actual actuators (omni_prio: tilts move at most
+// rate x horizon from where they are) reaches a static request over several
+// periods: each request starts from rest (activate) and runs up to this
+// many periods, the servos following the command exactly, until the command
+// reproduces the request or stops improving.
+constexpr int kSettlePeriods = 300;
+// ... or stops improving: no better than its best for this many periods (a
+// rotor at no thrust turns towards the preferred tilt slowly, without any
+// effect on the wrench until it spins up).
+constexpr int kStallPeriods = 60;
 constexpr double kGravity = 9.81;  // m/s^2, as the plants use it
 
 std::string num(double v, const char* fmt = "%.6g") {
@@ -83,10 +93,12 @@ struct Result {
 
 class Envelope {
  public:
-  Envelope(const EnvelopeArgs& a, const omniquad::VehicleParams& v)
+  Envelope(const std::string& allocator, const std::string& params, const std::string& vehicle_file,
+           const omniquad::VehicleParams& v)
       : vehicle_(v),
-        harness_(a.allocator, a.params, options(a.vehicle)),
+        harness_(allocator, params, options(vehicle_file)),
         tol_(1e-5 * omniquad::kRotors * v.rotor.max_thrust()) {
+    for (const auto& p : harness_.spec().inputs()) settles_ = settles_ || p.name == "actuator_state";
     harness_.configure();
     harness_.activate(0.0);
   }
@@ -98,8 +110,31 @@ class Envelope {
       in.tau[k] = w[3 + k];
     }
     in.frame = kWrenchInBody;
-    harness_.step();
     const auto& out = harness_.output<ActuatorCommand>("actuator_cmd");
+    const double exact = 1e-6 * (1.0 + w.norm());
+    double error = INFINITY;
+    int best = 0;
+    if (settles_) {
+      harness_.activate(0.0);  // from rest: no path through earlier requests
+      auto& actual = harness_.input<ActuatorState>("actuator_state");
+      actual = ActuatorState{};
+      actual.count = omniquad::kRotors;
+      for (int p = 0; p < kSettlePeriods; ++p) {
+        harness_.step();
+        for (int i = 0; i < omniquad::kRotors; ++i) {
+          actual.omega[i] = out.omega[i];
+          actual.alpha[i] = out.alpha[i];
+        }
+        const double e = (omniquad::wrench_from_actuators(vehicle_, out.omega, out.alpha) - w).norm();
+        if (e < error - 1e-9 * (1.0 + w.norm())) {
+          error = e;
+          best = p;
+        }
+        if (e <= exact || p - best >= kStallPeriods) break;
+      }
+    } else {
+      harness_.step();
+    }
     const Vec6 made = omniquad::wrench_from_actuators(vehicle_, out.omega, out.alpha);
     Result r;
     r.error = (made - w).norm();
@@ -109,7 +144,10 @@ class Envelope {
     // servo range +-3.14159 misses +-pi by 2.65e-6 rad, so a rotor turned
     // exactly upside down is "clipped" by that much: docs/envelope.md).
     r.saturated = out.saturated != 0.0;
-    r.reachable = r.error <= (r.saturated ? tol_ : 1e-6 * (1.0 + w.norm()));
+    // A settling allocator (omni_prio) regularises towards its preferred
+    // solution, which leaves a residual of ~1e-5 relative when it converges:
+    // it is held to tol_ as a flagged clip is.
+    r.reachable = r.error <= (r.saturated || settles_ ? tol_ : exact) && within_limits(out);
     Vec3 f_sum = Vec3::Zero(), m_sum = Vec3::Zero();
     double f_abs = 0, m_abs = 0;
     for (int i = 0; i < omniquad::kRotors; ++i) {
@@ -123,6 +161,18 @@ class Envelope {
     if (f_abs > 1e-9) r.eta_f = f_sum.norm() / f_abs;
     if (m_abs > 1e-9) r.eta_m = m_sum.norm() / m_abs;
     return r;
+  }
+
+  /// Our own check, whatever the allocator says: every rotor speed and tilt
+  /// within the vehicle's limits (to rounding).
+  bool within_limits(const ActuatorCommand& c) const {
+    const auto& r = vehicle_.rotor;
+    const auto& sv = vehicle_.servo;
+    for (int i = 0; i < omniquad::kRotors; ++i) {
+      if (!(c.omega[i] >= r.omega_min - 1e-9 && c.omega[i] <= r.omega_max * (1 + 1e-12))) return false;
+      if (!(c.alpha[i] >= sv.alpha_min - 1e-12 && c.alpha[i] <= sv.alpha_max + 1e-12)) return false;
+    }
+    return true;
   }
 
   /// Largest s in [0, hi] with base + s * dir reachable (bisection; assumes
@@ -145,6 +195,7 @@ class Envelope {
   }
   omniquad::VehicleParams vehicle_;
   omniexec::PluginHarness harness_;
+  bool settles_ = false;  // the allocator reads actuator_state: settle over periods
 
  public:
   const double tol_;  ///< N or N m: wrench error accepted when the allocator flags a clip
@@ -275,39 +326,10 @@ bool write_plot(const SetResult& s, const fs::path& out, std::string& error) {
 
 std::string pct(double ours, double paper) { return num(100.0 * (ours - paper) / paper, "%+.0f %%"); }
 
-}  // namespace
-
-int envelope(const EnvelopeArgs& args) {
-  if (args.samples < 1 || args.samples > 10000000) {
-    std::fprintf(stderr, "omniexec-omniquad: envelope: --samples %d is outside [1, 10000000]\n", args.samples);
-    return kExitBadInput;
-  }
-  // The vehicle file: YAML errors with file:line:col, then every vehicle
-  // parameter validated as the scenario loader does (file:line:col of a bad value).
-  omniquad::VehicleParams vehicle;
-  std::unique_ptr<Envelope> env;
-  try {
-    const ConfigNode root = load_config_file(args.vehicle, "vehicle file");
-    if (!root.is_map()) throw ConfigError(args.vehicle + ":1:1: a vehicle file is a YAML map");
-    PluginSpec spec;
-    omniquad::declare_vehicle_params(spec, omniquad::kAll);
-    ConfigNode no_params;
-    no_params.src = Source{"--params", "params", ""};
-    const ParamSet ps = validate_params(spec, "envelope", no_params, &root);
-    vehicle = omniquad::read_vehicle_params(ps, omniquad::kAll);
-    env = std::make_unique<Envelope>(args, vehicle);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "omniexec-omniquad: envelope: %s\n", e.what());
-    return kExitBadInput;
-  }
-  const fs::path out = args.out.empty() ? fs::path("out") / "envelope" : fs::path(args.out);
-  std::error_code ec;
-  fs::create_directories(out / "plots", ec);
-  if (ec) {
-    std::fprintf(stderr, "omniexec-omniquad: envelope: cannot create %s: %s\n", out.c_str(), ec.message().c_str());
-    return kExitBadInput;
-  }
-
+// The three sets (force, torque, torque at hover) through one allocator,
+// the same samples for the same seed.
+std::vector<SetResult> compute_sets(Envelope& env, const omniquad::VehicleParams& vehicle, int samples,
+                                    std::uint64_t seed) {
   const double f_max = vehicle.rotor.max_thrust();
   const double lever = vehicle.arm_length + vehicle.rotor.k_m;
   const double weight = vehicle.total_mass() * kGravity;
@@ -327,8 +349,69 @@ int envelope(const EnvelopeArgs& args) {
   sets[2] = sets[1];
   sets[2].name = "torque_at_hover";
   sets[2].base[2] = weight;
-  std::mt19937_64 rng(args.seed);
-  for (auto& s : sets) run_set(*env, s, args.samples, rng);
+  std::mt19937_64 rng(seed);
+  for (auto& s : sets) run_set(env, s, samples, rng);
+  return sets;
+}
+
+// The table's quantities of a result: +z, -z, x/y force, x/y torque, z
+// torque, x/y torque at hover, z torque at hover.
+std::array<double, 7> headline(const std::vector<SetResult>& sets) {
+  const SetResult& F = sets[0];
+  const SetResult& M = sets[1];
+  const SetResult& H = sets[2];
+  return {F.axis_max[4],
+          F.axis_max[5],
+          std::min({F.axis_max[0], F.axis_max[1], F.axis_max[2], F.axis_max[3]}),
+          std::min({M.axis_max[0], M.axis_max[1], M.axis_max[2], M.axis_max[3]}),
+          std::min(M.axis_max[4], M.axis_max[5]),
+          std::min({H.axis_max[0], H.axis_max[1], H.axis_max[2], H.axis_max[3]}),
+          std::min(H.axis_max[4], H.axis_max[5])};
+}
+const char* kHeadlineNames[7] = {"max force +z (M = 0) [N]", "max force -z (M = 0) [N]",
+                                 "max force x, y (M = 0) [N]", "max torque x, y (F = 0) [N m]",
+                                 "max torque z (F = 0) [N m]", "max torque x, y (F = m g z, hover) [N m]",
+                                 "max torque z (F = m g z, hover) [N m]"};
+
+}  // namespace
+
+int envelope(const EnvelopeArgs& args) {
+  if (args.samples < 1 || args.samples > 10000000) {
+    std::fprintf(stderr, "omniexec-omniquad: envelope: --samples %d is outside [1, 10000000]\n", args.samples);
+    return kExitBadInput;
+  }
+  // The vehicle file: YAML errors with file:line:col, then every vehicle
+  // parameter validated as the scenario loader does (file:line:col of a bad value).
+  omniquad::VehicleParams vehicle;
+  std::unique_ptr<Envelope> env, other;
+  try {
+    const ConfigNode root = load_config_file(args.vehicle, "vehicle file");
+    if (!root.is_map()) throw ConfigError(args.vehicle + ":1:1: a vehicle file is a YAML map");
+    PluginSpec spec;
+    omniquad::declare_vehicle_params(spec, omniquad::kAll);
+    ConfigNode no_params;
+    no_params.src = Source{"--params", "params", ""};
+    const ParamSet ps = validate_params(spec, "envelope", no_params, &root);
+    vehicle = omniquad::read_vehicle_params(ps, omniquad::kAll);
+    env = std::make_unique<Envelope>(args.allocator, args.params, args.vehicle, vehicle);
+    if (!args.compare.empty()) other = std::make_unique<Envelope>(args.compare, args.compare_params, args.vehicle, vehicle);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "omniexec-omniquad: envelope: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const fs::path out = args.out.empty() ? fs::path("out") / "envelope" : fs::path(args.out);
+  std::error_code ec;
+  fs::create_directories(out / "plots", ec);
+  if (ec) {
+    std::fprintf(stderr, "omniexec-omniquad: envelope: cannot create %s: %s\n", out.c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+
+  const double f_max = vehicle.rotor.max_thrust();
+  const double weight = vehicle.total_mass() * kGravity;
+  const std::vector<SetResult> sets = compute_sets(*env, vehicle, args.samples, args.seed);
+  std::vector<SetResult> compared;
+  if (other) compared = compute_sets(*other, vehicle, args.samples, args.seed);
 
   const Paper paper;
   const SetResult& F = sets[0];
@@ -347,6 +430,12 @@ int envelope(const EnvelopeArgs& args) {
     << ",\n  \"seed\": " << args.seed << ",\n  \"samples_per_set\": " << args.samples << ",\n";
   j << "  \"rotor_max_thrust_N\": " << num(f_max) << ",\n  \"weight_N\": " << num(weight) << ",\n";
   for (const auto& s : sets) j << json_set(s) << ",\n";
+  if (other) {
+    j << "  \"compared\": {\n  \"allocator\": " << json_string(args.compare) << ",\n  \"allocator_params\": "
+      << json_string(args.compare_params) << ",\n";
+    for (const auto& s : compared) j << json_set(s) << ",\n";
+    j << "  \"same_seed_and_samples\": true\n  },\n";
+  }
   j << "  \"paper\": {\"force_z\": 50, \"force_xy\": 30, \"torque_xy\": 5.8, \"torque_z\": 10.3, "
        "\"eta_f\": [0.69, 0.99], \"eta_m\": [0.72, 1]}\n}\n";
 
@@ -384,6 +473,21 @@ int envelope(const EnvelopeArgs& args) {
     md << "| " << s.name << " [" << s.unit << "] |";
     for (double v : s.axis_max) md << " " << num(v, "%.2f") << " |";
     md << " " << s.reachable << " / " << s.samples << " (" << s.flagged << " flagged) |\n";
+  }
+  if (other) {
+    const auto a = headline(sets);
+    const auto b = headline(compared);
+    md << "\nAllocators side by side (the same " << args.samples << " samples per set, seed " << args.seed
+       << "; reachable as above, through each allocator):\n\n| quantity | `" << args.allocator << "` | `"
+       << args.compare << "` | difference |\n|---|---:|---:|---:|\n";
+    for (int q = 0; q < 7; ++q) {
+      md << "| " << kHeadlineNames[q] << " | " << num(a[q], "%.2f") << " | " << num(b[q], "%.2f") << " | "
+         << (a[q] > 0 ? pct(b[q], a[q]) : std::string("")) << " |\n";
+    }
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      md << "| reachable samples, " << sets[k].name << " | " << sets[k].reachable << " / " << sets[k].samples << " | "
+         << compared[k].reachable << " / " << compared[k].samples << " | |\n";
+    }
   }
   md << "\nOne rotor's largest thrust k_f omega_max^2 = " << num(f_max, "%.3f") << " N; weight m g = "
      << num(weight, "%.2f") << " N.\n";

@@ -12,6 +12,8 @@ struct EnvelopeArgs {
   std::string vehicle;                 // VEHICLE.yaml
   std::string allocator = "omni_static";
   std::string params = "{}";           // allocator parameters, a YAML map
+  std::string compare;                 // a second allocator, side by side ("" = none)
+  std::string compare_params = "{}";
   int samples = 20000;                 // random commanded wrenches per set
   std::uint64_t seed = 1;
   std::string out;                     // "" = out/envelope

@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   env_cmd->add_option("vehicle", env_args.vehicle, "Vehicle YAML file")->required();
   env_cmd->add_option("--allocator", env_args.allocator, "Allocator plugin")->capture_default_str();
   env_cmd->add_option("--params", env_args.params, "Allocator parameters, a YAML map")->capture_default_str();
+  env_cmd->add_option("--compare", env_args.compare,
+                      "A second allocator plugin, side by side with the first (e.g. omni_prio)");
+  env_cmd->add_option("--compare-params", env_args.compare_params, "Its parameters, a YAML map")
+      ->capture_default_str();
   env_cmd->add_option("--samples", env_args.samples, "Random wrenches per set")->capture_default_str();
   env_cmd->add_option("--seed", env_args.seed, "Random seed")->capture_default_str();
   env_cmd->add_option("-o,--out", env_args.out, "Output folder (default out/envelope)");

@@ -75,7 +75,7 @@ class Failsafe final : public Task {
     spec.param_double("unallocated_torque", 0.5).unit("N m").positive()
         .doc("|unallocated.tau| above this for saturation_time: hold");
     spec.param_double("link_timeout", 0.05).unit("s").nonnegative()
-        .doc("sticks.valid = 0 this long: hold");
+        .doc("sticks.valid = 0 this long (after they were valid once): hold");
     spec.param_double("hold_time", 3.0).unit("s").nonnegative()
         .doc("in hold with its cause still there this long: land");
     spec.param_double("recover_time", 1.0).unit("s").nonnegative()
@@ -211,6 +211,7 @@ class Failsafe final : public Task {
     transitions_ = 0;
     faults_ = 0;
     fault_pending_ = false;
+    link_seen_ = false;
     untrusted_ = false;
     link_bad_ = sat_bad_ = unalloc_bad_ = contact_on_ = release_on_ = touchdown_on_ = 0;
     cause_clear_ = 0;
@@ -259,7 +260,10 @@ class Failsafe final : public Task {
     }
     ++step_;
     auto count = [](std::int64_t& steps, bool on) { steps = on ? steps + 1 : 0; };
-    count(link_bad_, sticks_ != nullptr && !(sticks_->valid >= 0.5));
+    // A link never established is not a lost one: the check starts at the
+    // first valid sample (a joystick process may come up after the executive).
+    if (sticks_ != nullptr && sticks_->valid >= 0.5) link_seen_ = true;
+    count(link_bad_, link_seen_ && !(sticks_->valid >= 0.5));
     count(sat_bad_, status_in_ != nullptr && status_in_->saturated >= 0.5);
     count(unalloc_bad_, unallocated_ != nullptr && (!omniquad::finite3(unallocated_->f) ||
                                                      !omniquad::finite3(unallocated_->tau) ||
@@ -502,6 +506,7 @@ class Failsafe final : public Task {
   double fault_value_ = 0;
   std::int64_t transitions_ = 0, faults_ = 0;
   bool fault_pending_ = false;
+  bool link_seen_ = false;  // the sticks were valid once
   bool untrusted_ = false;  // after a fault or a diverged estimate: the fallback controller flies hold and land
   // consecutive steps each condition has held
   std::int64_t link_bad_ = 0, sat_bad_ = 0, unalloc_bad_ = 0, contact_on_ = 0, release_on_ = 0, touchdown_on_ = 0;

@@ -104,8 +104,16 @@ TEST(Failsafe, LinkLossHoldsAfterTheTimeoutThenLandsThenDisarmsOnTouchdown) {
 
 TEST(Failsafe, TheLinkBackWithinTheHoldRecoversAfterRecoverTime) {
   Bench b("{link_timeout: 0.05, recover_time: 0.5, hold_time: 3.0}");
+  // No link yet (a joystick that has not come up): no failsafe.
   b.h.input<Sticks>("sticks").valid = 0.0;
-  EXPECT_EQ(b.until_change(1000), 49);
+  Bench fresh("{link_timeout: 0.05}");
+  fresh.h.input<Sticks>("sticks").valid = 0.0;
+  EXPECT_EQ(fresh.until_change(1000), -1);
+  // Bench b had valid sticks on its first step (activate + one step below).
+  b.h.input<Sticks>("sticks").valid = 1.0;
+  b.h.step();
+  b.h.input<Sticks>("sticks").valid = 0.0;
+  EXPECT_EQ(b.until_change(1000), 50);
   EXPECT_EQ(b.mode(), kHold);
   for (int i = 0; i < 300; ++i) b.h.step();
   b.h.input<Sticks>("sticks").valid = 1.0;
