@@ -1,7 +1,6 @@
 // Copyright 2026 omniexec authors. SPDX-License-Identifier: Apache-2.0
 #include "omniquad/prioritized_allocation.hpp"
 
-#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +28,49 @@ constexpr double kSmallTiltStep = 2e-3;
 // The most the preference moves a tilt (rad) or a thrust (N) per linearisation.
 constexpr double kPrefTilt = 0.02;
 constexpr double kPrefThrust = 0.5;
+
+// The free variables' part of H x = rhs (H symmetric positive definite:
+// J^T W^2 J + R^2, R > 0), by a Cholesky factorisation of that block in
+// place; held variables keep their value in x. Fixed loops over at most 8
+// unknowns: Eigen's LLT runs its small fixed-size case through dynamic-size
+// kernels, which cost most of this solver's time.
+Vec8 solve_free(const Mat8& h, const Vec8& rhs, const Vec8& x, const std::array<int, 8>& held) noexcept {
+  int idx[8];
+  int n = 0;
+  for (int j = 0; j < 8; ++j) {
+    if (held[j] == 0) idx[n++] = j;
+  }
+  double l[8][8];
+  double y[8];
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b <= a; ++b) l[a][b] = h(idx[a], idx[b]);
+    y[a] = rhs[idx[a]];
+  }
+  for (int a = 0; a < n; ++a) {
+    double d = l[a][a];
+    for (int c = 0; c < a; ++c) d -= l[a][c] * l[a][c];
+    d = std::sqrt(std::max(d, 1e-300));
+    l[a][a] = d;
+    for (int b = a + 1; b < n; ++b) {
+      double v = l[b][a];
+      for (int c = 0; c < a; ++c) v -= l[b][c] * l[a][c];
+      l[b][a] = v / d;
+    }
+  }
+  for (int a = 0; a < n; ++a) {  // L z = y
+    double v = y[a];
+    for (int c = 0; c < a; ++c) v -= l[a][c] * y[c];
+    y[a] = v / l[a][a];
+  }
+  for (int a = n - 1; a >= 0; --a) {  // L^T x = z
+    double v = y[a];
+    for (int c = a + 1; c < n; ++c) v -= l[c][a] * y[c];
+    y[a] = v / l[a][a];
+  }
+  Vec8 out = x;
+  for (int a = 0; a < n; ++a) out[idx[a]] = y[a];
+  return out;
+}
 
 }  // namespace
 
@@ -92,20 +134,12 @@ PrioritizedAllocation::Vec8 PrioritizedAllocation::minimise(const Mat68& jac, co
   converged = false;
   for (int n = 0; n < options_.max_iterations; ++n, ++it) {
     // Minimise over the free variables with the held ones fixed.
-    Mat8 hr = h;
     Vec8 rhs = g;
     for (int j = 0; j < 8; ++j) {
       if (held[j] == 0) continue;
       rhs -= h.col(j) * x[j];
     }
-    for (int j = 0; j < 8; ++j) {
-      if (held[j] == 0) continue;
-      hr.row(j).setZero();
-      hr.col(j).setZero();
-      hr(j, j) = 1.0;
-      rhs[j] = x[j];
-    }
-    const Vec8 xn = Eigen::LLT<Mat8>(hr).solve(rhs);
+    const Vec8 xn = solve_free(h, rhs, x, held);
     // Step towards it as far as the box allows.
     double step = 1.0;
     int block = -1;
