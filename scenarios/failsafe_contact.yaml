@@ -102,6 +102,13 @@ expect:
     stat: max
     window: [8.0, 20.0]
     below: 4.5                          # N (11.3 N without the supervisor)
+  - name: haptic_says_limited
+    # what a joystick would render (haptic_wrench, against the push: -x)
+    # beyond the true contact force: the wall of the held-back distance
+    metric: -haptic_wrench.f.x - contact_normal_force.value
+    stat: mean
+    window: [14.0, 20.0]
+    above: 5.0                          # N (0 without the limit)
   - name: released
     metric: supervisor_status.mode
     stat: final

@@ -224,6 +224,40 @@ TEST(FailsafeScenarios, ContactLimitsThePushAndReleases) {
   EXPECT_NE(y.r.out.find("[FAIL] push_limited"), std::string::npos) << y.r.out;
 }
 
+// hover_step with the servos 4x slower (on the plant and in the
+// allocator's model) and omni_prio: alone it holds the attitude but drifts
+// off (left_the_area); with the supervisor, persistent saturation holds the
+// pose at 3.3 s, the hold times out into a landing and it disarms on the
+// ground. The supervisor reads the allocator's outputs one tick late
+// (allocator -> supervisor -> allocator needs one delay).
+TEST(FailsafeScenarios, PersistentSaturationHoldsThenLandsWhereTheAllocatorAloneLosesTheVehicle) {
+  const std::vector<std::string> slow = {
+      "--set", "tasks.allocator.plugin=omni_prio", "--set", "tasks.allocator.params.k_yaw=0",
+      "--set", "plant.params.servo_dead_time=0.02", "--set", "plant.params.servo_rate_limit=1.625",
+      "--set", "plant.params.servo_time_constant=0.12", "--set", "tasks.allocator.params.servo_dead_time=0.02",
+      "--set", "tasks.allocator.params.servo_rate_limit=1.625", "--set", "tasks.allocator.params.servo_time_constant=0.12",
+      "--set", "expect=[]",
+      "--set", "stop_if=[{name: flipped, when: 'abs(roll(state_true.q_WB)) > 1.2 || abs(pitch(state_true.q_WB)) > 1.2'}, "
+               "{name: left_the_area, when: 'norm(state_true.p_WB) > 20'}, "
+               "{name: hard_landing, when: 'ground_clearance.value < 0.01 && state_true.v_WB_W.z < -1.5'}]"};
+  const CliRun alone = run("scenarios/hover_step.yaml", "failsafe_saturation_alone", slow);
+  EXPECT_EQ(alone.r.code, 1);
+  EXPECT_EQ(alone.summary["stopped_by"]["name"].as<std::string>(), "left_the_area");
+  std::vector<std::string> supervised = slow;
+  for (const char* a : {"--set", "tasks.supervisor={plugin: failsafe, delayed: [allocation_status, unallocated]}",
+                        "--set", "tasks.controller.remap={reference: reference_cmd, wrench_cmd: wrench_request}",
+                        "--set", "tasks.controller.delayed=[reference]"}) {
+    supervised.push_back(a);
+  }
+  const CliRun x = run("scenarios/hover_step.yaml", "failsafe_saturation", supervised);
+  ASSERT_EQ(x.r.code, 0) << x.r.out << x.r.err;
+  ASSERT_EQ(x.events.size(), 4u);
+  // Saturated on 300 consecutive steps (saturation_time 0.3 s) from the step at 3 s.
+  EXPECT_EQ(x.events[1], "3301,3.301,supervisor,mode,free,hold,saturation,300,2");
+  EXPECT_EQ(x.events[2], "6301,6.301,supervisor,mode,hold,land,hold_timeout,3,3");
+  EXPECT_NE(x.events[3].find(",supervisor,mode,land,disarm,touchdown,"), std::string::npos) << x.events[3];
+}
+
 TEST(FailsafeScenarios, APacedRunPrintsTheTransitionsOnStderr) {
   // 12 s of flight at 8x real time.
   const CliRun x = run("scenarios/failsafe_link_loss.yaml", "failsafe_paced",
