@@ -137,6 +137,8 @@ endif()
 # non-finite values, FIFOs, planted plugins.
 omniexec_plugin_test(faults_test SOURCES faults_test.cpp LABELS "cli;faults"
   PLUGINS ${OMNIEXEC_STACK} finger rc_admittance pid msd servo_lag)
+# The control model (scenario model: and mismatch:) against the plant's vehicle.
+omniexec_plugin_test(model_test SOURCES model_test.cpp LABELS "scenario;cli" PLUGINS ${OMNIEXEC_STACK})
 # Supervisors: contained faults, events (watchdog test plugin), the failsafe scenarios.
 omniexec_plugin_test(supervisor_test SOURCES supervisor_test.cpp LABELS "scenario;cli"
   PLUGINS ${OMNIEXEC_STACK} failsafe rc_admittance OPTIONAL_PLUGINS simbody)

@@ -150,24 +150,6 @@ TEST(Supervisor, EventsBeyondTheStoreAreCountedAsDropped) {
 
 // ---- the failsafe supervisor's scenarios
 
-struct CliRun {
-  test::CliResult r;
-  fs::path out;
-  std::vector<std::string> events;
-  YAML::Node summary;
-};
-
-CliRun run(const std::string& scenario, const std::string& tag, std::vector<std::string> extra = {}) {
-  CliRun x;
-  x.out = test::temp_dir(tag);
-  std::vector<std::string> args{"run", test::source_path(scenario), "--out", x.out.string(), "--no-plots"};
-  args.insert(args.end(), extra.begin(), extra.end());
-  x.r = test::run_cli(args, tag);
-  x.events = test::lines(test::read_file(x.out / "events.csv"));
-  x.summary = YAML::LoadFile((x.out / "summary.json").string());
-  return x;
-}
-
 TEST(FailsafeScenarios, LinkLossHoldsThenLandsThenDisarms) {
   std::vector<std::string> plants{"cvode"};
 #if defined(OMNIEXEC_HAVE_SIMBODY)
@@ -175,7 +157,7 @@ TEST(FailsafeScenarios, LinkLossHoldsThenLandsThenDisarms) {
 #endif
   for (const auto& plant : plants) {
     SCOPED_TRACE(plant);
-    const CliRun x = run("scenarios/failsafe_link_loss.yaml", "failsafe_link_" + plant, {"--set", "plant.plugin=" + plant});
+    const test::ScenarioRun x = test::run_scenario("scenarios/failsafe_link_loss.yaml", "failsafe_link_" + plant, {"--set", "plant.plugin=" + plant});
     ASSERT_EQ(x.r.code, 0) << x.r.out << x.r.err;
     ASSERT_EQ(x.events.size(), 4u);
     // The link is lost at 6 s: 50 invalid steps later (link_timeout) hold,
@@ -188,14 +170,14 @@ TEST(FailsafeScenarios, LinkLossHoldsThenLandsThenDisarms) {
     EXPECT_EQ(x.summary["events"]["counts"]["supervisor mode land -> disarm"].as<int>(), 1);
   }
   // The expectation that it ends disarmed can fail: a hold that never times out.
-  const CliRun y = run("scenarios/failsafe_link_loss.yaml", "failsafe_link_nohold", {"--set",
+  const test::ScenarioRun y = test::run_scenario("scenarios/failsafe_link_loss.yaml", "failsafe_link_nohold", {"--set",
                     "tasks.supervisor.params.hold_time=60"});
   EXPECT_EQ(y.r.code, 1);
   EXPECT_NE(y.r.out.find("[FAIL] landed_and_disarmed"), std::string::npos) << y.r.out;
 }
 
 TEST(FailsafeScenarios, ABrokenControllerIsContainedHeldThenLanded) {
-  const CliRun x = run("tests/scenarios/failsafe_nan.yaml", "failsafe_nan");
+  const test::ScenarioRun x = test::run_scenario("tests/scenarios/failsafe_nan.yaml", "failsafe_nan");
   ASSERT_EQ(x.r.code, 0) << x.r.out << x.r.err;
   EXPECT_EQ(test::read_file(x.out / "log.csv").find("nan"), std::string::npos);
   ASSERT_EQ(x.events.size(), 5u);
@@ -206,19 +188,19 @@ TEST(FailsafeScenarios, ABrokenControllerIsContainedHeldThenLanded) {
   EXPECT_EQ(x.summary["supervisor"]["contained_faults"].as<int>(), 7001);
   EXPECT_EQ(x.summary["tick_allocations"]["heap"].as<int>(), 0);
   // The same run not declaring the fault expected fails on it.
-  const CliRun y = run("tests/scenarios/failsafe_nan.yaml", "failsafe_nan_unexpected", {"--set", "expect_faults=false"});
+  const test::ScenarioRun y = test::run_scenario("tests/scenarios/failsafe_nan.yaml", "failsafe_nan_unexpected", {"--set", "expect_faults=false"});
   EXPECT_EQ(y.r.code, 1);
   EXPECT_NE(y.r.out.find("[FAIL] no_contained_faults"), std::string::npos) << y.r.out;
 }
 
 TEST(FailsafeScenarios, ContactLimitsThePushAndReleases) {
-  const CliRun x = run("scenarios/failsafe_contact.yaml", "failsafe_contact");
+  const test::ScenarioRun x = test::run_scenario("scenarios/failsafe_contact.yaml", "failsafe_contact");
   ASSERT_EQ(x.r.code, 0) << x.r.out << x.r.err;
   ASSERT_EQ(x.events.size(), 3u);
   EXPECT_NE(x.events[1].find(",supervisor,mode,free,contact,contact,"), std::string::npos) << x.events[1];
   EXPECT_NE(x.events[2].find(",supervisor,mode,contact,free,released,"), std::string::npos) << x.events[2];
   // Without the limit the push is what the reference asks: 11 N.
-  const CliRun y = run("scenarios/failsafe_contact.yaml", "failsafe_contact_unlimited",
+  const test::ScenarioRun y = test::run_scenario("scenarios/failsafe_contact.yaml", "failsafe_contact_unlimited",
                     {"--set", "tasks.supervisor.params.force_limit=100"});
   EXPECT_EQ(y.r.code, 1);
   EXPECT_NE(y.r.out.find("[FAIL] push_limited"), std::string::npos) << y.r.out;
@@ -240,7 +222,7 @@ TEST(FailsafeScenarios, PersistentSaturationHoldsThenLandsWhereTheAllocatorAlone
       "--set", "stop_if=[{name: flipped, when: 'abs(roll(state_true.q_WB)) > 1.2 || abs(pitch(state_true.q_WB)) > 1.2'}, "
                "{name: left_the_area, when: 'norm(state_true.p_WB) > 20'}, "
                "{name: hard_landing, when: 'ground_clearance.value < 0.01 && state_true.v_WB_W.z < -1.5'}]"};
-  const CliRun alone = run("scenarios/hover_step.yaml", "failsafe_saturation_alone", slow);
+  const test::ScenarioRun alone = test::run_scenario("scenarios/hover_step.yaml", "failsafe_saturation_alone", slow);
   EXPECT_EQ(alone.r.code, 1);
   EXPECT_EQ(alone.summary["stopped_by"]["name"].as<std::string>(), "left_the_area");
   std::vector<std::string> supervised = slow;
@@ -249,7 +231,7 @@ TEST(FailsafeScenarios, PersistentSaturationHoldsThenLandsWhereTheAllocatorAlone
                         "--set", "tasks.controller.delayed=[reference]"}) {
     supervised.push_back(a);
   }
-  const CliRun x = run("scenarios/hover_step.yaml", "failsafe_saturation", supervised);
+  const test::ScenarioRun x = test::run_scenario("scenarios/hover_step.yaml", "failsafe_saturation", supervised);
   ASSERT_EQ(x.r.code, 0) << x.r.out << x.r.err;
   ASSERT_EQ(x.events.size(), 4u);
   // Saturated on 300 consecutive steps (saturation_time 0.3 s) from the step at 3 s.
@@ -260,7 +242,7 @@ TEST(FailsafeScenarios, PersistentSaturationHoldsThenLandsWhereTheAllocatorAlone
 
 TEST(FailsafeScenarios, APacedRunPrintsTheTransitionsOnStderr) {
   // 12 s of flight at 8x real time.
-  const CliRun x = run("scenarios/failsafe_link_loss.yaml", "failsafe_paced",
+  const test::ScenarioRun x = test::run_scenario("scenarios/failsafe_link_loss.yaml", "failsafe_paced",
                     {"--set", "clock=scaled", "--set", "realtime.scale=8",
                      "--set", "expect=[]"});
   ASSERT_EQ(x.r.code, 0) << x.r.out << x.r.err;
@@ -277,8 +259,8 @@ TEST(FailsafeScenarios, APacedRunPrintsTheTransitionsOnStderr) {
 }
 
 TEST(FailsafeScenarios, EventsAreDeterministic) {
-  const CliRun a = run("scenarios/failsafe_link_loss.yaml", "failsafe_det_a");
-  const CliRun b = run("scenarios/failsafe_link_loss.yaml", "failsafe_det_b");
+  const test::ScenarioRun a = test::run_scenario("scenarios/failsafe_link_loss.yaml", "failsafe_det_a");
+  const test::ScenarioRun b = test::run_scenario("scenarios/failsafe_link_loss.yaml", "failsafe_det_b");
   EXPECT_EQ(a.events, b.events);
   test::expect_deterministic(test::source_path("scenarios/failsafe_contact.yaml"), {"--no-plots"},
                              "failsafe_determinism");

@@ -284,6 +284,27 @@ inline std::string deterministic_part(const std::string& summary) {
   return out;
 }
 
+// One run of a scenario (a path relative to the checkout) through the real
+// binary with --no-plots and `extra` arguments, into tests/tmp/<tag>: the
+// result, the output folder, events.csv's lines and summary.json.
+struct ScenarioRun {
+  CliResult r;
+  std::filesystem::path out;
+  std::vector<std::string> events;
+  YAML::Node summary;
+};
+inline ScenarioRun run_scenario(const std::string& scenario, const std::string& tag,
+                                const std::vector<std::string>& extra = {}) {
+  ScenarioRun x;
+  x.out = temp_dir(tag);
+  std::vector<std::string> args{"run", source_path(scenario), "--out", x.out.string(), "--no-plots"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  x.r = run_cli(args, tag);
+  x.events = lines(read_file(x.out / "events.csv"));
+  x.summary = YAML::LoadFile((x.out / "summary.json").string());
+  return x;
+}
+
 // Run `scenario` twice through the real binary (with `extra` arguments) and
 // expect byte-identical log.csv files and equal summaries apart from the
 // wall-clock lines. `tag` names the output folder under tests/tmp: give each

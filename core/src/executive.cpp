@@ -272,6 +272,15 @@ std::string Executive::describe_wiring() const {
   o << "scenario " << s.name << " (" << s.file << "): " << s.duration << " s at " << s.rate_hz << " Hz, seed "
     << s.seed << ", clock " << to_string(s.clock) << "\n";
   o << "plant: " << g.plant().config.plugin << " " << g.plant().lib->descriptor().version << "\n";
+  if (s.has_model) {
+    o << "control model: " << s.model_file;
+    for (const auto& mm : s.mismatch) {
+      o << (&mm == &s.mismatch.front() ? ", mismatch " : ", ") << mm.key << " "
+        << (mm.error >= 0 ? "+" : "") << format_double(100.0 * mm.error) << " %"
+        << (mm.sigma > 0 ? " (drawn, sigma " + format_double(100.0 * mm.sigma) + " %)" : "");
+    }
+    o << "\n";
+  }
   o << "tasks in execution order:\n";
   for (const auto& t : g.tasks()) {
     o << "  " << t->config.instance << ": " << t->config.plugin << " " << t->lib->descriptor().version << " at "

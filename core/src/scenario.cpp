@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 
 #include "omniexec/format.hpp"
+#include "omniexec/plugin.hpp"
 #include "yaml_reader.hpp"
 
 namespace omniexec {
@@ -367,6 +369,98 @@ void read_vehicle(const ConfigNode& v, const std::string& path, Scenario& s) {
   s.vehicle = load_config_file(s.vehicle_file, "vehicle file", chosen_by);
   if (!s.vehicle.is_map()) {
     throw ScenarioError(s.vehicle_file + ": a vehicle file is a YAML map (" + chosen_by + ")");
+  }
+}
+
+// A draw from N(0, 1) for a named stream of the run's seed: Box-Muller on
+// mt19937_64 (fully specified by the standard), so the same on every platform.
+double standard_normal(std::uint64_t seed, const std::string& stream) {
+  ConfigContext c;
+  c.instance = "model";
+  c.seed = seed;
+  std::mt19937_64 g(c.stream_seed(stream));
+  const double u1 = (static_cast<double>(g() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(g() >> 11) * 0x1.0p-53;          // [0, 1)
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+}
+
+// The node at a dotted key path of a vehicle tree, or nullptr.
+ConfigNode* find_key(ConfigNode& root, const std::string& dotted) {
+  ConfigNode* cur = &root;
+  std::size_t start = 0;
+  while (start <= dotted.size()) {
+    std::size_t end = dotted.find('.', start);
+    if (end == std::string::npos) end = dotted.size();
+    ConfigNode* next = nullptr;
+    for (auto& e : cur->entries) {
+      if (e.key == std::string_view(dotted).substr(start, end - start)) next = &e.value;
+    }
+    if (next == nullptr) return nullptr;
+    cur = next;
+    start = end + 1;
+  }
+  return cur;
+}
+
+void read_model(const ConfigNode& m, const std::string& path, Scenario& s) {
+  if (!m.present()) return;
+  check_keys(m, {"vehicle", "mismatch"});
+  s.has_model = true;
+  if (m["vehicle"].present()) {
+    fs::path vp(read_string(m["vehicle"]));
+    if (vp.is_relative()) vp = fs::path(path).parent_path() / vp;
+    s.model_file = vp.lexically_normal().string();
+    std::error_code ec;
+    if (!fs::exists(s.model_file, ec)) m["vehicle"].fail("vehicle file '" + s.model_file + "' does not exist");
+    s.model_vehicle = load_config_file(s.model_file, "vehicle file",
+                                       "the control model's vehicle file, chosen by " + m["vehicle"].src.where);
+    if (!s.model_vehicle.is_map()) throw ScenarioError(s.model_file + ": a vehicle file is a YAML map");
+  } else {
+    if (!s.vehicle.present()) m.fail("model: without its own vehicle file the scenario needs a vehicle: file");
+    s.model_file = s.vehicle_file;
+    s.model_vehicle = s.vehicle;
+  }
+  const ConfigNode& mm = m["mismatch"];
+  if (!mm.present()) return;
+  if (!mm.is_map()) mm.fail("expected a map of vehicle keys to relative errors, e.g. {rotor.k_f: 0.05}");
+  for (const auto& e : mm.entries) {
+    Scenario::Mismatch x;
+    x.key = e.key;
+    x.src = e.value.src;
+    if (e.value.is_map()) {
+      check_keys(e.value, {"sigma"});
+      x.sigma = read_double(e.value["sigma"]);
+      if (!(std::isfinite(x.sigma) && x.sigma > 0 && x.sigma < 0.5)) {
+        e.value["sigma"].fail("sigma must be in (0, 0.5) (a relative standard deviation)");
+      }
+      x.error = x.sigma * standard_normal(s.seed, "mismatch." + x.key);
+    } else {
+      x.error = read_double(e.value);
+      if (!(std::isfinite(x.error) && x.error > -1.0 && x.error < 10.0)) {
+        e.value.fail("a relative error must be in (-1, 10), e.g. 0.05 for +5 %");
+      }
+    }
+    ConfigNode* target = find_key(s.model_vehicle, x.key);
+    if (target == nullptr || !(target->is_scalar() || target->is_list())) {
+      e.key_src.fail("no number or list of numbers '" + x.key + "' in the model's vehicle file " + s.model_file);
+    }
+    const std::string note = "with the mismatch " + format_double(100.0 * x.error) + " % of " + e.key_src.where +
+                             " model.mismatch." + x.key;
+    auto scale = [&](ConfigNode& n) {
+      const double v = read_double(n);
+      n.scalar = format_double(v * (1.0 + x.error));
+      n.src.note = n.src.note.empty() ? note : n.src.note + "; " + note;
+      return v;
+    };
+    if (target->is_scalar()) {
+      x.before = scale(*target);
+    } else {
+      for (std::size_t i = 0; i < target->items.size(); ++i) {
+        const double v = scale(target->items[i]);
+        if (i == 0) x.before = v;
+      }
+    }
+    s.mismatch.push_back(std::move(x));
   }
 }
 
@@ -900,11 +994,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   s.file = path;
   const ConfigNode r = load_config_with_overrides(path, "scenario", overrides);
   check_keys(r, {"name", "description", "duration", "seed", "rate", "clock", "require_realtime", "expect_faults", "realtime",
-                 "vehicle", "derived", "tables", "plots", "initial_state", "plant", "signals", "tasks",
+                 "vehicle", "model", "derived", "tables", "plots", "initial_state", "plant", "signals", "tasks",
                  "timeline", "record", "expect", "metrics", "dds", "stop_if"});
   read_header(r, s);
   read_realtime(r["realtime"], s.realtime);
   read_vehicle(r["vehicle"], path, s);
+  read_model(r["model"], path, s);
   s.initial_state.q_WB[0] = 1.0;
   for (const auto& a : read_field_map(r["initial_state"], "initial_state", SignalType::State)) {
     const FieldInfo* f = find_field(signal_type_info(SignalType::State), a.field);

@@ -222,6 +222,24 @@ struct Scenario {
   RealtimeConfig realtime;
   std::string vehicle_file;  ///< resolved path or ""
   ConfigNode vehicle;        ///< the vehicle file (null when none); its messages say what chose it
+  /// `model:` what the control stack believes: the tasks' vehicle-keyed
+  /// defaults come from model_vehicle (another file, or the plant's vehicle
+  /// file) with the relative errors of `mismatch` applied; the plant's from
+  /// `vehicle`. Without `model:`, both are `vehicle`.
+  struct Mismatch {
+    std::string key;        ///< dotted vehicle key, e.g. "rotor.k_f"
+    double error = 0;       ///< the relative error applied: value * (1 + error)
+    double sigma = 0;       ///< > 0: error drawn from N(0, sigma^2) with the run's seed
+    double before = 0;      ///< the first value before (an array: its first element)
+    Source src;
+  };
+  bool has_model = false;
+  std::string model_file;    ///< resolved path of the model's vehicle file
+  ConfigNode model_vehicle;  ///< the model, mismatch applied
+  std::vector<Mismatch> mismatch;
+  /// The vehicle file a task's parameters default from (model or vehicle).
+  const ConfigNode& task_vehicle() const { return has_model ? model_vehicle : vehicle; }
+  const std::string& task_vehicle_file() const { return has_model ? model_file : vehicle_file; }
   State initial_state{};
   PluginConfig plant;
   std::vector<PluginConfig> tasks;  ///< sorted by name

@@ -131,7 +131,11 @@ SignalGraph::SignalGraph(const Scenario& scenario, PluginLoader& loader, bool ch
 }
 
 ParamSet SignalGraph::validate(const LoadedPlugin& lib, const PluginConfig& config) const {
-  return validate_params(lib.spec(), config.plugin, config.params, &scenario_.vehicle);
+  // The plant is the vehicle; the tasks know it through the model (scenario
+  // `model:`, the vehicle itself without one).
+  const bool plant = lib.descriptor().kind == PluginKind::Plant;
+  return validate_params(lib.spec(), config.plugin, config.params,
+                         plant ? &scenario_.vehicle : &scenario_.task_vehicle());
 }
 
 ConfigContext SignalGraph::context_for(const std::string& instance, std::int64_t divisor) const {
@@ -141,7 +145,7 @@ ConfigContext SignalGraph::context_for(const std::string& instance, std::int64_t
   ctx.rate_hz = scenario_.rate_hz / static_cast<double>(divisor);
   ctx.seed = scenario_.seed;
   ctx.scenario_file = scenario_.file;
-  ctx.vehicle_file = scenario_.vehicle_file;
+  ctx.vehicle_file = instance == "plant" ? scenario_.vehicle_file : scenario_.task_vehicle_file();
   ctx.initial_state = &scenario_.initial_state;
   if (events_ != nullptr) ctx.events = events_->sink_for(instance);
   return ctx;

@@ -92,6 +92,22 @@ std::string summary_json(const Scenario& s, const RunSummary& r) {
   j.value("rows", r.log_rows);
   j.value("rows_dropped", r.log_rows_dropped);
   j.end_object();
+  if (s.has_model) {  // the control stack's vehicle (scenario `model:`)
+    j.begin_object("model");
+    j.value("vehicle_file", s.model_file);
+    j.begin_array("mismatch");
+    for (const auto& m : s.mismatch) {
+      j.begin_object();
+      j.value("key", m.key);
+      j.value("error", m.error);
+      j.value("sigma", m.sigma);
+      j.value("plant_value", m.before);
+      j.value("model_value", m.before * (1.0 + m.error));
+      j.end_object();
+    }
+    j.end_array();
+    j.end_object();
+  }
   // Events (events.csv has them all): counted per transition, the first 64 listed.
   j.begin_object("events");
   j.value("file", r.events_path);

@@ -183,6 +183,41 @@ TEST(Vehicle, TotalMassIs2p1Kg) {
 //   Jxx = 0.088 + 4 (0.94e-3 + 1.44e-3) = 0.09752
 //   Jyy = 0.102 + 4 (0.94e-3 + 1.44e-3) = 0.11152
 //   Jzz = 0.104 + 4 (1.6e-3 + 2.88e-3)  = 0.12192
+// scenarios/vehicles/omniquad_sitl.yaml (the authors' SITL model) passes
+// every check of the reader, and gives the SITL figures: 3.0933 kg,
+// r = 0.2475 m, 11.9 N per rotor at omega_max; its repaired arm inertia
+// keeps the triangle inequality with 8e-5 kg m^2 to spare, the file's
+// original one does not.
+TEST(Vehicle, TheSitlVehicleFileReadsWithItsFigures) {
+  const omniexec::ConfigNode sitl =
+      omniexec::load_config_file(OMNIEXEC_SOURCE_DIR "/scenarios/vehicles/omniquad_sitl.yaml", "vehicle file");
+  const PluginSpec spec = all_params();
+  const VehicleParams v = read_vehicle_params(
+      omniexec::validate_params(spec, "vehicle_test", omniexec::parse_config_text("{}", "params", "params"), &sitl),
+      kAll);
+  EXPECT_NEAR(v.total_mass(), 2.2608 + 4 * 0.20812, 1e-12);
+  EXPECT_NEAR(v.arm_length, std::hypot(0.175, 0.175), 1e-4);
+  EXPECT_NEAR(v.rotor.max_thrust(), 9.84e-6 * 1100.0 * 1100.0, 1e-9);
+  EXPECT_DOUBLE_EQ(v.rotor.k_m, 0.09);
+  EXPECT_DOUBLE_EQ(v.servo.alpha_max, 2.0);
+  EXPECT_NEAR(v.arm_group_inertia[0] + v.arm_group_inertia[2] - v.arm_group_inertia[1], 8e-5, 1e-12);
+  // The file's own arm inertia is refused, naming the moments.
+  const std::string why = [&] {
+    try {
+      read_vehicle_params(omniexec::validate_params(spec, "vehicle_test",
+                                                    omniexec::parse_config_text(
+                                                        "{arm_group_inertia: [1.829e-4, 1.829e-3, 1.461e-3]}",
+                                                        "params", "params"),
+                                                    &sitl),
+                          kAll);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  }();
+  expect_contains(why, "triangle");
+}
+
 TEST(Vehicle, TotalInertiaByParallelAxis) {
   constexpr double kTol = 1e-15;
   const Mat3 j = file_vehicle().total_inertia();
