@@ -46,6 +46,8 @@ static_assert(sizeof(omniexec_dds_Timing) == 5 * sizeof(double));
 static_assert(kLayoutMatches<omniexec_dds_ServoLag, ServoLag>);
 static_assert(kLayoutMatches<omniexec_dds_AllocationStatus, AllocationStatus>);
 static_assert(kLayoutMatches<omniexec_dds_SupervisorStatus, SupervisorStatus>);
+static_assert(kLayoutMatches<omniexec_dds_Imu, Imu>);
+static_assert(kLayoutMatches<omniexec_dds_PoseMeasurement, PoseMeasurement>);
 // Sticks and HapticFeedback: header, the signal verbatim, then seq and
 // stamp_ns (filled by the writer thread).
 template <class Sample, class Signal>
@@ -71,6 +73,8 @@ const dds_topic_descriptor_t* descriptor_for(SignalType type) {
     case SignalType::ServoLag: return &omniexec_dds_ServoLag_desc;
     case SignalType::AllocationStatus: return &omniexec_dds_AllocationStatus_desc;
     case SignalType::SupervisorStatus: return &omniexec_dds_SupervisorStatus_desc;
+    case SignalType::Imu: return &omniexec_dds_Imu_desc;
+    case SignalType::PoseMeasurement: return &omniexec_dds_PoseMeasurement_desc;
     default: return nullptr;
   }
 }

@@ -109,6 +109,19 @@ inline constexpr int kStickAxes = 4;
   F(push_offset, 1, "m", "-", "", Value, "", "how far the reference is held back from the surface by the force limit") \
   F(armed, 1, "1", "-", "", Flag, "", "1 armed, 0 disarmed (rotors stopped)")
 
+#define OMNIEXEC_IMU_FIELDS(F)                                                            \
+  F(gyro, 3, "rad/s", "B", "x,y,z", Value, "", "measured angular velocity of B in W, expressed in B") \
+  F(accel, 3, "m/s^2", "B", "x,y,z", Value, "", "measured specific force (acceleration minus gravity), in B") \
+  F(stamp, 1, "s", "-", "", Value, "", "simulated time the sample was taken")                      \
+  F(seq, 1, "1", "-", "", Count, "", "samples since start")
+
+#define OMNIEXEC_POSE_MEASUREMENT_FIELDS(F)                                               \
+  F(p_WB, 3, "m", "W", "x,y,z", Value, "", "measured position of B in W")                         \
+  F(q_WB, 4, "1", "W", "w,x,y,z", Quaternion, "", "measured orientation of B in W, unit quaternion") \
+  F(stamp, 1, "s", "-", "", Value, "", "simulated time the pose was measured (before the latency)") \
+  F(seq, 1, "1", "-", "", Count, "", "poses delivered since start (a new one when it changes)")   \
+  F(valid, 1, "1", "-", "", Flag, "", "1 once a pose was delivered")
+
 #define OMNIEXEC_SIGNAL_TYPES(X)                                   \
   X(State, "state", OMNIEXEC_STATE_FIELDS)                         \
   X(Reference, "reference", OMNIEXEC_REFERENCE_FIELDS)             \
@@ -121,7 +134,9 @@ inline constexpr int kStickAxes = 4;
   X(ServoLag, "servo_lag", OMNIEXEC_SERVO_LAG_FIELDS)              \
   X(Scalar, "scalar", OMNIEXEC_SCALAR_FIELDS)                      \
   X(AllocationStatus, "allocation_status", OMNIEXEC_ALLOCATION_STATUS_FIELDS) \
-  X(SupervisorStatus, "supervisor_status", OMNIEXEC_SUPERVISOR_STATUS_FIELDS)
+  X(SupervisorStatus, "supervisor_status", OMNIEXEC_SUPERVISOR_STATUS_FIELDS) \
+  X(Imu, "imu", OMNIEXEC_IMU_FIELDS)                               \
+  X(PoseMeasurement, "pose_measurement", OMNIEXEC_POSE_MEASUREMENT_FIELDS)
 
 namespace detail {
 template <int N>
