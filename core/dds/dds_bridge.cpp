@@ -48,6 +48,7 @@ static_assert(kLayoutMatches<omniexec_dds_AllocationStatus, AllocationStatus>);
 static_assert(kLayoutMatches<omniexec_dds_SupervisorStatus, SupervisorStatus>);
 static_assert(kLayoutMatches<omniexec_dds_Imu, Imu>);
 static_assert(kLayoutMatches<omniexec_dds_PoseMeasurement, PoseMeasurement>);
+static_assert(kLayoutMatches<omniexec_dds_EstimatorStatus, EstimatorStatus>);
 // Sticks and HapticFeedback: header, the signal verbatim, then seq and
 // stamp_ns (filled by the writer thread).
 template <class Sample, class Signal>
@@ -75,6 +76,7 @@ const dds_topic_descriptor_t* descriptor_for(SignalType type) {
     case SignalType::SupervisorStatus: return &omniexec_dds_SupervisorStatus_desc;
     case SignalType::Imu: return &omniexec_dds_Imu_desc;
     case SignalType::PoseMeasurement: return &omniexec_dds_PoseMeasurement_desc;
+    case SignalType::EstimatorStatus: return &omniexec_dds_EstimatorStatus_desc;
     default: return nullptr;
   }
 }

@@ -158,6 +158,7 @@ std::map<std::string, MonitorType> make_types() {
   add(native("omniexec::dds::SupervisorStatus", &omniexec_dds_SupervisorStatus_desc, SignalType::SupervisorStatus));
   add(native("omniexec::dds::Imu", &omniexec_dds_Imu_desc, SignalType::Imu));
   add(native("omniexec::dds::PoseMeasurement", &omniexec_dds_PoseMeasurement_desc, SignalType::PoseMeasurement));
+  add(native("omniexec::dds::EstimatorStatus", &omniexec_dds_EstimatorStatus_desc, SignalType::EstimatorStatus));
   add(native("omniexec::dds::Timing", &omniexec_dds_Timing_desc, SignalType::Timing));
   {
     MonitorType m;

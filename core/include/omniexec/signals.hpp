@@ -122,6 +122,16 @@ inline constexpr int kStickAxes = 4;
   F(seq, 1, "1", "-", "", Count, "", "poses delivered since start (a new one when it changes)")   \
   F(valid, 1, "1", "-", "", Flag, "", "1 once a pose was delivered")
 
+#define OMNIEXEC_ESTIMATOR_STATUS_FIELDS(F)                                               \
+  F(p_std, 3, "m", "W", "x,y,z", Value, "", "standard deviation of the position estimate")         \
+  F(v_std, 3, "m/s", "W", "x,y,z", Value, "", "standard deviation of the velocity estimate")       \
+  F(att_std, 3, "rad", "B", "x,y,z", Value, "", "standard deviation of the attitude error")         \
+  F(gyro_bias, 3, "rad/s", "B", "x,y,z", Value, "", "estimated gyro bias")                         \
+  F(accel_bias, 3, "m/s^2", "B", "x,y,z", Value, "", "estimated accelerometer bias")               \
+  F(nis, 1, "1", "-", "", Value, "", "normalised innovation squared of the last pose fused (6 dof)") \
+  F(fused, 1, "1", "-", "", Count, "", "poses fused since start")                                  \
+  F(rejected, 1, "1", "-", "", Count, "", "poses refused (too old, non-finite, innovation gate)")
+
 #define OMNIEXEC_SIGNAL_TYPES(X)                                   \
   X(State, "state", OMNIEXEC_STATE_FIELDS)                         \
   X(Reference, "reference", OMNIEXEC_REFERENCE_FIELDS)             \
@@ -136,7 +146,8 @@ inline constexpr int kStickAxes = 4;
   X(AllocationStatus, "allocation_status", OMNIEXEC_ALLOCATION_STATUS_FIELDS) \
   X(SupervisorStatus, "supervisor_status", OMNIEXEC_SUPERVISOR_STATUS_FIELDS) \
   X(Imu, "imu", OMNIEXEC_IMU_FIELDS)                               \
-  X(PoseMeasurement, "pose_measurement", OMNIEXEC_POSE_MEASUREMENT_FIELDS)
+  X(PoseMeasurement, "pose_measurement", OMNIEXEC_POSE_MEASUREMENT_FIELDS) \
+  X(EstimatorStatus, "estimator_status", OMNIEXEC_ESTIMATOR_STATUS_FIELDS)
 
 namespace detail {
 template <int N>
