@@ -139,6 +139,9 @@ omniexec_plugin_test(faults_test SOURCES faults_test.cpp LABELS "cli;faults"
   PLUGINS ${OMNIEXEC_STACK} finger rc_admittance pid msd servo_lag)
 # The control model (scenario model: and mismatch:) against the plant's vehicle.
 omniexec_plugin_test(model_test SOURCES model_test.cpp LABELS "scenario;cli" PLUGINS ${OMNIEXEC_STACK})
+# The realistic stack: sensors and the ekf in place of the plant's truth (NEES over seeds, determinism).
+omniexec_plugin_test(realism_test SOURCES realism_test.cpp LIBS Eigen3::Eigen LABELS "scenario;cli"
+  PLUGINS ${OMNIEXEC_STACK} omni_sensors ekf)
 # Supervisors: contained faults, events (watchdog test plugin), the failsafe scenarios.
 omniexec_plugin_test(supervisor_test SOURCES supervisor_test.cpp LABELS "scenario;cli"
   PLUGINS ${OMNIEXEC_STACK} failsafe rc_admittance OPTIONAL_PLUGINS simbody)
