@@ -5,3 +5,11 @@ if(OMNIEXEC_BUILD_TESTS)
   omniexec_add_test(ekf_test SOURCES ekf_test.cpp LIBS Eigen3::Eigen omniexec_alloc_counter LABELS "unit;realtime")
   add_dependencies(ekf_test omniexec_plugin_ekf omniexec_plugin_omni_sensors)
 endif()
+if(OMNIEXEC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  # The cost of one ekf step through the real loader: IMU only, and with a
+  # pose fused 5 ms late (fusion plus 5 re-propagations). Numbers only.
+  add_executable(ekf_bench ekf_bench.cpp)
+  target_link_libraries(ekf_bench PRIVATE omniexec_core benchmark::benchmark)
+  add_dependencies(ekf_bench omniexec_plugin_ekf)
+endif()
