@@ -94,6 +94,26 @@ TEST(Realism, TheEkfsErrorsAreConsistentWithItsCovarianceOverSeeds) {
   EXPECT_GE(inside_r, 8) << shown;
 }
 
+TEST(Realism, WithoutServoFeedbackTheObserverUsesTheCommandsThroughItsServoModel) {
+  // wall_push's force estimate with the observer on telemetry and no servo
+  // feedback: reading the (absent) measured tilts it fails; taking the
+  // tilts from the allocator's commands through the model's servo model it
+  // passes.
+  auto force_estimated = [](const std::string& mode) -> double {
+    const test::ScenarioRun x = test::run_scenario(
+        "scenarios/wall_push.yaml", "realism_observer_" + mode,
+        {"--set", "tasks.sensors={plugin: omni_sensors, params: {servo_feedback: false}}", "--set",
+         "tasks.estimator={plugin: momentum, remap: {actuator_state: actuator_meas, actuator_cmd_prev: actuator_cmd}, "
+         "delayed: [actuator_cmd_prev], params: {actuators: " + mode + "}}"});
+    for (const auto& e : x.summary["expectations"]) {
+      if (e["name"].as<std::string>() == "force_estimated") return e["measured"].as<double>();
+    }
+    return NAN;
+  };
+  EXPECT_GT(force_estimated("measured"), 0.5);
+  EXPECT_LT(force_estimated("commanded_tilts"), 0.02);
+}
+
 TEST(Realism, TheRealisticStackIsDeterministic) {
   test::expect_deterministic(test::source_path("scenarios/hover_step.yaml"),
                              with({"--no-plots", "--set", "duration=5"}), "realism_determinism");

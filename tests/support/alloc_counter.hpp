@@ -14,4 +14,14 @@ extern thread_local bool t_counting;    ///< count allocations of this thread
 extern std::atomic<long> g_allocations; ///< heap allocations counted so far
 /// operator new calls of counting threads served by an omniexec::ScratchArena
 extern std::atomic<long> g_scratch_allocations;
+
+/// The heap allocations this thread makes while `f()` runs.
+template <class F>
+long allocations_during(F&& f) {
+  const long before = g_allocations.load();
+  t_counting = true;
+  f();
+  t_counting = false;
+  return g_allocations.load() - before;
+}
 }  // namespace omniexec::test

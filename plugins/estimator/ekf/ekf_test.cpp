@@ -158,11 +158,8 @@ TEST(Ekf, RunsAtTheBaseRateOnly) {
 TEST(Ekf, StepAllocatesNothing) {
   Rig r("{}", "{}");
   for (int k = 0; k < 20; ++k) r.step();
-  const long before = test::g_allocations.load();
-  test::t_counting = true;
-  for (int k = 0; k < 2000; ++k) r.step();  // fusion of each new pose and the re-propagation included
-  test::t_counting = false;
-  EXPECT_EQ(test::g_allocations.load() - before, 0);
+  // Fusion of each new pose and the re-propagation included.
+  EXPECT_EQ(test::allocations_during([&] { for (int k = 0; k < 2000; ++k) r.step(); }), 0);
   EXPECT_GT(r.status().fused, 150.0);
 }
 

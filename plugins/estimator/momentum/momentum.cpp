@@ -31,6 +31,7 @@
 #include <string>
 
 #include "omniexec/plugin.hpp"
+#include "omniquad/actuators.hpp"
 #include "omniquad/plugin_util.hpp"
 #include "omniquad/vehicle.hpp"
 
@@ -42,7 +43,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // and the lag close to the continuous one).
 constexpr double kMaxGainTimesPeriod = 1.0;
 constexpr unsigned kGroups =
-    omniquad::kMassProperties | omniquad::kGeometry | omniquad::kRotor;
+    omniquad::kMassProperties | omniquad::kGeometry | omniquad::kRotor | omniquad::kServo;
+// Where the rotor speeds and tilts come from (param `actuators`).
+enum class Source { kMeasured = 0, kCommandedTilts = 1, kCommanded = 2 };
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -70,6 +73,15 @@ class MomentumEstimator final : public Task {
     spec.param_double("gravity", 9.81).unit("m/s^2").range(0.0, 100.0)
         .doc("gravity g, along -z of W");
     spec.input<State>("state", "measured q_WB, v_WB_W [m/s], w_WB_B [rad/s]");
+    spec.param_string("actuators", "measured").one_of({"measured", "commanded_tilts", "commanded"})
+        .doc("measured: rotor speeds and tilts from actuator_state; commanded_tilts: rotor speeds measured, "
+             "tilts from the commands (actuator_cmd_prev) through the model's servo model (no servo "
+             "feedback); commanded: both from the commands through the model's rotor and servo models");
+    spec.input<ActuatorCommand>("actuator_cmd_prev",
+                                "the allocator's command of the last period: remap it to actuator_cmd and "
+                                "read it delayed ({actuator_cmd_prev: actuator_cmd}, delayed: "
+                                "[actuator_cmd_prev]); needed unless actuators is measured",
+                                true);
     spec.input<ActuatorState>("actuator_state",
                               "actual rotor speeds omega [rad/s] and tilt angles alpha [rad]");
     spec.output<Wrench>("wrench_est", "estimated external wrench: force [N], torque [N m] about "
@@ -95,6 +107,16 @@ class MomentumEstimator final : public Task {
     }
     state_ = &ports.input<State>("state");
     actuators_ = &ports.input<ActuatorState>("actuator_state");
+    source_ = static_cast<Source>(params.get_choice("actuators"));
+    if (source_ != Source::kMeasured) {
+      if (!ports.connected("actuator_cmd_prev")) {
+        throw ConfigError("actuators: " + params.get_string("actuators") +
+                          " needs the actuator_cmd_prev input: remap: {actuator_cmd_prev: actuator_cmd}, delayed: "
+                          "[actuator_cmd_prev]");
+      }
+      command_ = &ports.input<ActuatorCommand>("actuator_cmd_prev");
+      models_.configure(vehicle_.rotor, vehicle_.servo, period);
+    }
     out_ = &ports.output<Wrench>("wrench_est");
   }
 
@@ -107,14 +129,15 @@ class MomentumEstimator final : public Task {
     w_hat_.setZero();
     cached_dt_ = -1.0;
     nonfinite_inputs_ = 0;
+    models_started_ = false;
     write(Vec3::Zero(), Vec3::Zero());
   }
 
   /// Real-time.
   void step(const StepContext& ctx) noexcept override {
     const State& x = *state_;
-    const ActuatorState& a = *actuators_;
     const double dt = ctx.dt;
+    const ActuatorState& a = actuators_now(ctx);
     Mat3 R_WB;
     if (!all_finite(x.v_WB_W, 3) || !all_finite(x.w_WB_B, 3) || !rotation_from(x.q_WB, R_WB) ||
         !all_finite(a.omega, omniquad::kRotors) || !all_finite(a.alpha, omniquad::kRotors) ||
@@ -176,7 +199,41 @@ class MomentumEstimator final : public Task {
     out_->frame = kWrenchInBody;
   }
 
+  /// The rotor speeds and tilts of this step: measured, or (part) predicted
+  /// by running the model's actuator models on last period's command.
+  const ActuatorState& actuators_now(const StepContext& ctx) noexcept {
+    if (source_ == Source::kMeasured) return *actuators_;
+    if (!models_started_) {  // at rest at the measured speeds (0 before any) and the commanded tilts
+      double omega0[omniquad::kRotors];
+      double alpha0[omniquad::kRotors];
+      for (int i = 0; i < omniquad::kRotors; ++i) {
+        omega0[i] = std::isfinite(actuators_->omega[i]) ? actuators_->omega[i] : 0.0;
+        alpha0[i] = std::isfinite(command_->alpha[i]) ? command_->alpha[i] : 0.0;
+      }
+      models_.reset(ctx.t, omega0, alpha0);
+      models_started_ = true;
+    } else {
+      models_.begin_tick(ctx.t - ctx.dt, command_->omega, command_->alpha);
+      models_.advance(ctx.t);
+    }
+    double omega[omniquad::kRotors];
+    double alpha[omniquad::kRotors];
+    models_.evaluate(ctx.t, omega, alpha);
+    predicted_ = *actuators_;
+    predicted_.count = omniquad::kRotors;
+    for (int i = 0; i < omniquad::kRotors; ++i) {
+      predicted_.alpha[i] = alpha[i];
+      if (source_ == Source::kCommanded) predicted_.omega[i] = omega[i];
+    }
+    return predicted_;
+  }
+
   omniquad::VehicleParams vehicle_;
+  Source source_ = Source::kMeasured;
+  omniquad::ActuatorModels models_;
+  bool models_started_ = false;
+  ActuatorState predicted_{};
+  const ActuatorCommand* command_ = nullptr;
   double mass_ = 0.0;                // m [kg]
   Mat3 inertia_ = Mat3::Identity();  // J [kg m^2], in B
   double gravity_ = 0.0;             // g [m/s^2]

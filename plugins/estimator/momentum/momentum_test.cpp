@@ -110,11 +110,14 @@ TEST(MomentumEstimator, DescriptorAndPorts) {
   EXPECT_EQ(h.descriptor().kind, PluginKind::Task);
   const auto& in = h.spec().inputs();
   const auto& out = h.spec().outputs();
-  ASSERT_EQ(in.size(), 2u);
+  ASSERT_EQ(in.size(), 3u);
   EXPECT_EQ(in[0].name, "state");
   EXPECT_EQ(in[0].type, SignalType::State);
-  EXPECT_EQ(in[1].name, "actuator_state");
-  EXPECT_EQ(in[1].type, SignalType::ActuatorState);
+  EXPECT_EQ(in[1].name, "actuator_cmd_prev");
+  EXPECT_EQ(in[1].type, SignalType::ActuatorCommand);
+  EXPECT_TRUE(in[1].optional);
+  EXPECT_EQ(in[2].name, "actuator_state");
+  EXPECT_EQ(in[2].type, SignalType::ActuatorState);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].name, "wrench_est");
   EXPECT_EQ(out[0].type, SignalType::Wrench);

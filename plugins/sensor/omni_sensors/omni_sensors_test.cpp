@@ -227,11 +227,7 @@ TEST(OmniSensors, StepAllocatesNothing) {
   h.input<State>("state_true").q_WB[0] = 1.0;
   h.input<ActuatorState>("actuator_state").count = 4;
   h.activate();
-  const long before = test::g_allocations.load();
-  test::t_counting = true;
-  for (int k = 0; k < 2000; ++k) h.step();
-  test::t_counting = false;
-  EXPECT_EQ(test::g_allocations.load() - before, 0);
+  EXPECT_EQ(test::allocations_during([&] { for (int k = 0; k < 2000; ++k) h.step(); }), 0);
 }
 
 }  // namespace

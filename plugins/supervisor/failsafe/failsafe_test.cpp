@@ -241,11 +241,7 @@ TEST(Failsafe, StepAllocatesNothing) {
   b.h.input<Sticks>("sticks").valid = 0.0;
   b.h.input<Wrench>("wrench_est").f[0] = -6.0;
   b.h.fault("controller", "wrench_request", std::nan(""));
-  const long before = test::g_allocations.load();
-  test::t_counting = true;
-  for (int i = 0; i < 3000; ++i) b.h.step();
-  test::t_counting = false;
-  EXPECT_EQ(test::g_allocations.load() - before, 0);
+  EXPECT_EQ(test::allocations_during([&] { for (int i = 0; i < 3000; ++i) b.h.step(); }), 0);
   EXPECT_GE(b.h.events().size(), 2u);
 }
 
