@@ -205,7 +205,6 @@ class Failsafe final : public Task {
     mode_ = Mode::kFree;
     cause_ = Reason::kStart;
     last_reason_ = Reason::kStart;
-    entered_ = ctx.t;
     step_ = 0;
     entered_step_ = 0;
     transitions_ = 0;
@@ -225,7 +224,7 @@ class Failsafe final : public Task {
     *wrench_out_ = *request_;
     disarm_out_->value = 0.0;
     *haptic_out_ = Wrench{};
-    write_status(ctx.t);
+    write_status();
   }
 
   void fault(const Fault& f) noexcept override {
@@ -287,34 +286,34 @@ class Failsafe final : public Task {
       if (fault_now && !untrusted_) {
         untrusted_ = true;
         blend_from_ = last_good_;
-        enter(Mode::kHold, Reason::kFault, ctx.t, fault_value_, x);
+        enter(Mode::kHold, Reason::kFault, fault_value_, x);
       } else if (diverged && !untrusted_) {
         untrusted_ = true;
         blend_from_ = last_good_;
-        enter(Mode::kHold, Reason::kEstimator, ctx.t, est_force, x);
+        enter(Mode::kHold, Reason::kEstimator, est_force, x);
       } else if (mode_ == Mode::kFree || mode_ == Mode::kContact) {
         if (sticks_ != nullptr && link_bad_ >= n_link_) {
-          enter(Mode::kHold, Reason::kLink, ctx.t, static_cast<double>(link_bad_) * dt, x);
+          enter(Mode::kHold, Reason::kLink, static_cast<double>(link_bad_) * dt, x);
         } else if (status_in_ != nullptr && sat_bad_ >= n_saturation_) {
-          enter(Mode::kHold, Reason::kSaturation, ctx.t, status_in_->saturated_count, x);
+          enter(Mode::kHold, Reason::kSaturation, status_in_->saturated_count, x);
         } else if (unallocated_ != nullptr && unalloc_bad_ >= n_saturation_) {
-          enter(Mode::kHold, Reason::kUnallocated, ctx.t, ConstMap3(unallocated_->f).norm(), x);
+          enter(Mode::kHold, Reason::kUnallocated, ConstMap3(unallocated_->f).norm(), x);
         } else if (mode_ == Mode::kFree && estimate_ != nullptr && contact_on_ >= n_contact_) {
-          enter(Mode::kContact, Reason::kContact, ctx.t, est_force, x);
+          enter(Mode::kContact, Reason::kContact, est_force, x);
         } else if (mode_ == Mode::kContact && release_on_ >= n_release_ && offset_ <= 0.0) {
-          enter(Mode::kFree, Reason::kReleased, ctx.t, est_force, x);
+          enter(Mode::kFree, Reason::kReleased, est_force, x);
         }
       } else if (mode_ == Mode::kHold) {
         if (recoverable(cause_) && cause_clear_ >= n_recover_) {
-          enter(Mode::kFree, Reason::kRecovered, ctx.t, static_cast<double>(cause_clear_) * dt, x);
+          enter(Mode::kFree, Reason::kRecovered, static_cast<double>(cause_clear_) * dt, x);
         } else if (in_mode >= (recoverable(cause_) ? n_hold_ : n_fault_hold_)) {
-          enter(Mode::kLand, Reason::kHoldTimeout, ctx.t, static_cast<double>(in_mode) * dt, x);
+          enter(Mode::kLand, Reason::kHoldTimeout, static_cast<double>(in_mode) * dt, x);
         }
       } else if (mode_ == Mode::kLand) {
         if (recoverable(cause_) && cause_clear_ >= n_recover_) {
-          enter(Mode::kFree, Reason::kRecovered, ctx.t, static_cast<double>(cause_clear_) * dt, x);
+          enter(Mode::kFree, Reason::kRecovered, static_cast<double>(cause_clear_) * dt, x);
         } else if (touchdown_on_ >= n_touchdown_) {
-          enter(Mode::kDisarm, Reason::kTouchdown, ctx.t, x.p_WB[2], x);
+          enter(Mode::kDisarm, Reason::kTouchdown, x.p_WB[2], x);
         }
       }
     }
@@ -402,7 +401,7 @@ class Failsafe final : public Task {
     h = Wrench{};
     h.frame = kWrenchInWorld;
     for (int i = 0; i < 3; ++i) h.f[i] = f_est_W[i] - haptic_wall_ * offset_ * normal_[i];
-    write_status(ctx.t);
+    write_status();
   }
 
   bool set_param(std::string_view name, double value) noexcept override {
@@ -414,7 +413,7 @@ class Failsafe final : public Task {
   }
 
  private:
-  void enter(Mode to, Reason why, double t, double value, const State& x) noexcept {
+  void enter(Mode to, Reason why, double value, const State& x) noexcept {
     const Mode from = mode_;
     if (to == Mode::kHold || (to == Mode::kLand && from != Mode::kHold)) {
       // Hold (and a land straight from free flight) start from the pose the
@@ -435,7 +434,6 @@ class Failsafe final : public Task {
     mode_ = to;
     if (why != Reason::kRecovered && why != Reason::kHoldTimeout && why != Reason::kTouchdown) cause_ = why;
     if (to == Mode::kFree) cause_ = why;
-    entered_ = t;
     entered_step_ = step_;
     cause_clear_ = 0;
     touchdown_on_ = 0;
@@ -474,14 +472,13 @@ class Failsafe final : public Task {
     }
   }
 
-  void write_status(double t) noexcept {
+  void write_status() noexcept {
     SupervisorStatus& s = *status_;
     s.mode = static_cast<double>(mode_);
     s.reason = static_cast<double>(last_reason_);
     s.transitions = static_cast<double>(transitions_);
     s.faults = static_cast<double>(faults_);
     s.time_in_mode = static_cast<double>(step_ - entered_step_) * dt_;
-    (void)t;
     s.contact_force = mode_ == Mode::kContact ? push_ : 0.0;
     s.push_offset = offset_;
     s.armed = mode_ == Mode::kDisarm ? 0.0 : 1.0;
@@ -499,7 +496,7 @@ class Failsafe final : public Task {
   Mode mode_ = Mode::kFree;
   Reason cause_ = Reason::kStart;        // what put it in the present hold / land
   Reason last_reason_ = Reason::kStart;  // the last transition's
-  double entered_ = 0, dt_ = 0.001;
+  double dt_ = 0.001;
   std::int64_t step_ = 0, entered_step_ = 0, untrusted_step_ = 0;  // steps of this task since activate()
   std::int64_t n_saturation_ = 1, n_link_ = 1, n_hold_ = 1, n_recover_ = 1, n_fault_hold_ = 1, n_blend_ = 0;
   std::int64_t n_contact_ = 1, n_release_ = 1, n_touchdown_ = 1;
